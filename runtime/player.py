@@ -10,7 +10,7 @@ that its figures (distance, heading, tracking, torque peaks, slip) and recording
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -23,6 +23,10 @@ from runtime.table import JointTable
 
 RAMP_S = 1.0
 """Duration of the start-up ramp from the measured posture to the first table row [s]."""
+CONTINUE_RAMP_S = 0.1
+"""Ramp from the measured posture to the first row when a run continues a previous one [s]."""
+JOINT_MOVE_S = 0.5
+"""Time to move a pointed joint (the head) to its target [s]."""
 GROUND_TRUTH_EVERY = 10
 """Ground truth (when the backend has it) is sampled every this many control periods."""
 
@@ -81,6 +85,24 @@ class Reference:
             ramp_rows,
         )
 
+    def with_joint_moves(
+        self, targets_rad: Mapping[int, float], q_start_rad: np.ndarray, period_s: float, move_s: float
+    ) -> Reference:
+        """This reference with joints `targets_rad` (robot joint index → angle [rad]) moved from their
+        angle in `q_start_rad` to the target along a cosine profile over `move_s` [s], then held: how
+        the head is pointed while a table plays."""
+        q, qd = self.q_rad.copy(), self.qd_rad_s.copy()
+        rows = min(len(q), max(1, round(move_s / period_s)))
+        tau = np.arange(1, rows + 1) / rows
+        shape = tau - np.sin(2 * np.pi * tau) / (2 * np.pi)
+        rate = (1 - np.cos(2 * np.pi * tau)) / move_s
+        for joint, target in targets_rad.items():
+            delta = target - q_start_rad[joint]
+            q[:rows, joint] = q_start_rad[joint] + shape * delta
+            qd[:rows, joint] = rate * delta
+            q[rows:, joint], qd[rows:, joint] = target, 0.0
+        return Reference(q, qd, self.tau_gravity_Nm, self.contact, self.table_index, self.ramp_rows)
+
 
 @dataclass
 class RunLog:
@@ -138,6 +160,8 @@ class PlaybackResult:
     safety_events: list[SafetyEvent]
     log: RunLog
     reference: Reference
+    last_state: RobotState
+    """The newest state when the run ended: where a following run starts (`Player.play(start=...)`)."""
 
     @property
     def distance_m(self) -> float | None:
@@ -165,13 +189,25 @@ class Player:
         tables: list[JointTable],
         duration_s: float | None = None,
         ground_truth: Callable[[], tuple[np.ndarray, np.ndarray]] | None = None,
-        disturbance: Callable[[int, RobotState], None] | None = None,
+        each_period: Callable[[int, RobotState], None] | None = None,
+        start: RobotState | None = None,
+        joint_targets_rad: Mapping[int, float] | None = None,
     ) -> PlaybackResult:
         """Play `tables` in order (validated and joined by the caller). `ground_truth()` returns
-        (base position, (2, 3) sole positions); `disturbance(k, state)` is a test hook run each period."""
+        (base position, (2, 3) sole positions); `each_period(k, state)` runs before every command (test disturbances, a referee watching the ball).
+
+        Without `start` the backend is reset to the standing posture and a `RAMP_S` ramp leads to the
+        first row; with `start` (the last state of a previous run) the robot plays on from where it is,
+        with a `CONTINUE_RAMP_S` ramp. `joint_targets_rad` (joint index → angle [rad]) points joints the
+        tables do not move, the head, to targets over `JOINT_MOVE_S`."""
         period = self.backend.period_s
-        state = self.backend.reset(self.robot.q_standing_rad)
-        reference = Reference.of(tables, state.q_rad, period)
+        if start is None:
+            state, ramp_s = self.backend.reset(self.robot.q_standing_rad), RAMP_S
+        else:
+            state, ramp_s = start, CONTINUE_RAMP_S
+        reference = Reference.of(tables, state.q_rad, period, ramp_s)
+        if joint_targets_rad:
+            reference = reference.with_joint_moves(joint_targets_rad, state.q_rad, period, JOINT_MOVE_S)
         n = (
             len(reference.q_rad)
             if duration_s is None
@@ -179,7 +215,10 @@ class Player:
         )
         log = RunLog.empty(n, self.robot.nq)
         supervisor = self.supervisor
-        supervisor.reset(state.time_s)
+        if start is None:
+            supervisor.reset(state.time_s)
+        else:  # a latched safe state stays latched across runs
+            supervisor.fresh_state(state.time_s)
         torque = np.zeros(self.robot.nq)
         pd = np.zeros(self.robot.nq)
         zero = np.zeros(self.robot.nq)
@@ -193,8 +232,8 @@ class Player:
                 log.ground_truth_rows.append(k)
                 log.base_position_m.append(base)
                 log.sole_position_m.append(soles)
-            if disturbance is not None:
-                disturbance(k, last)
+            if each_period is not None:
+                each_period(k, last)
             gravity = reference.tau_gravity_Nm[k] if self.gravity_compensation else zero
             mode = CommandMode.DAMPING
             if not supervisor.damping:
@@ -234,10 +273,10 @@ class Player:
                 supervisor.fresh_state(fresh.time_s)
             log.fresh[k] = fresh is not None
         wall = time.perf_counter() - started
-        return self._result(reference, log, n, period, wall)
+        return self._result(reference, log, n, period, wall, last)
 
     def _result(
-        self, reference: Reference, log: RunLog, n: int, period: float, wall: float
+        self, reference: Reference, log: RunLog, n: int, period: float, wall: float, last: RobotState
     ) -> PlaybackResult:
         robot = self.robot
         moving = slice(reference.ramp_rows, n)
@@ -277,6 +316,7 @@ class Player:
             safety_events=list(self.supervisor.events),
             log=log,
             reference=reference,
+            last_state=last,
         )
 
 

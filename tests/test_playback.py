@@ -152,7 +152,7 @@ def test_non_finite_sensor_value_sends_damping_and_nothing_non_finite(
         if k == 2000:
             state.q_rad[3] = np.nan
 
-    result = player.play(_tables(exported_tables, tulip, "stand"), duration_s=2.5, disturbance=corrupt)
+    result = player.play(_tables(exported_tables, tulip, "stand"), duration_s=2.5, each_period=corrupt)
     assert [e.state for e in result.safety_events] == [SafetyState.NON_FINITE_COMMAND]
     assert result.safety_events[0].time_s == pytest.approx(2.0, abs=2e-3)
     assert np.all(np.isfinite(result.log.tau_sent_Nm))
@@ -185,7 +185,7 @@ def test_a_joint_pushed_past_its_limit_gets_no_outward_torque(exported_tables: P
     def push(k: int, state: RobotState) -> None:
         sim.data.qfrc_applied[dof] = 60.0 if 1200 <= k < 1800 else 0.0
 
-    result = player.play(_tables(exported_tables, tulip, "stand"), duration_s=2.5, disturbance=push)
+    result = player.play(_tables(exported_tables, tulip, "stand"), duration_s=2.5, each_period=push)
     beyond = result.log.q_rad[:, joint] > tulip.limits.upper_rad[joint]
     assert beyond.any(), "the push did not reach the limit"
     assert np.all(result.log.tau_sent_Nm[beyond, joint] <= 0.0)
@@ -198,7 +198,7 @@ def test_a_shove_that_topples_the_robot_is_detected_and_damped(exported_tables: 
     def shove(k: int, state: RobotState) -> None:
         sim.data.xfrc_applied[torso, :3] = [0.0, 400.0, 0.0] if 1500 <= k < 1700 else 0.0
 
-    result = player.play(_tables(exported_tables, tulip, "stand"), duration_s=4.0, disturbance=shove)
+    result = player.play(_tables(exported_tables, tulip, "stand"), duration_s=4.0, each_period=shove)
     assert result.fell
     fall = result.safety_events[0]
     assert fall.state is SafetyState.FALL
