@@ -42,6 +42,11 @@ class BallFilterParameters:
     measurement_sigma_per_m: float = 0.04
     """Its growth with the range from the robot [m per m]."""
     initial_velocity_sigma_m_s: float = 1.0
+    velocity_decay_s: float = math.inf
+    """Time constant of the ball's slowing down (rolling friction) [s]; inf: constant velocity."""
+    position_diffusion_m2_s: float = 0.0
+    """Random-walk variance added to the position per second [m²/s]: a ball that robots nudge while it
+    lies (mostly) still, with no drift of the estimate."""
     gate_sigma: float = 5.0
     """A detection farther than this many σ (Mahalanobis) from the prediction restarts the filter."""
 
@@ -62,12 +67,19 @@ class BallFilter:
             return
         dt = time_s - self.time_s
         transition = np.eye(4)
-        transition[0, 2] = transition[1, 3] = dt
+        decay_s = self.parameters.velocity_decay_s
+        if math.isinf(decay_s):
+            transition[0, 2] = transition[1, 3] = dt
+        else:  # v(t) = v0 exp(−t/τ), so the ball rolls v0 τ (1 − exp(−dt/τ)) further
+            transition[0, 2] = transition[1, 3] = decay_s * -math.expm1(-dt / decay_s)
+            transition[2, 2] = transition[3, 3] = math.exp(-dt / decay_s)
         q = self.parameters.acceleration_sigma_m_s2**2
         block = q * np.array([[dt**4 / 4, dt**3 / 2], [dt**3 / 2, dt**2]])
         noise = np.zeros((4, 4))
         noise[np.ix_([0, 2], [0, 2])] = block
         noise[np.ix_([1, 3], [1, 3])] = block
+        noise[0, 0] += self.parameters.position_diffusion_m2_s * dt
+        noise[1, 1] += self.parameters.position_diffusion_m2_s * dt
         self.state = transition @ self.state
         self.covariance = transition @ self.covariance @ transition.T + noise
         self.time_s = time_s
@@ -197,6 +209,13 @@ class WorldModel:
         covariance += np.outer(across, across) * pose.std_yaw_rad**2
         self.ball_filter.update(position, covariance, time_s)
         self.last_ball_seen_s = time_s
+
+    def missed_ball(self, time_s: float) -> None:
+        """The ball was not seen where the estimate put it, in plain view: forget the own estimate (the
+        ball was kicked or pushed away); the strategy then searches unless a team-mate sees it."""
+        self.time_s = max(self.time_s, time_s)
+        self.ball_filter = BallFilter(self.ball_filter.parameters)
+        self.last_ball_seen_s = -math.inf
 
     def predict(self, time_s: float) -> None:
         """Advance the clock and the ball filter to `time_s` [s]."""

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from runtime.backends.base import RobotState
+from runtime.episode import STATIC_BALL
 from runtime.errors import GaitlabRuntimeError
 from runtime.field import RobotPose, load_field
 from runtime.localization import ParticleFilter
@@ -29,7 +30,7 @@ from runtime.team_message import (
     decode,
     encode,
 )
-from runtime.world_model import WorldModel, attitude_from_quat
+from runtime.world_model import BallFilter, BallFilterParameters, WorldModel, attitude_from_quat
 
 FIELD = "robocup_2012_adult"
 
@@ -198,3 +199,53 @@ def test_loopback_send_receive_and_world_model_ingest() -> None:
     assert world.active_team_mates() == [] and world.ball() is None
     own = world.team_message(robot_id=1, sequence=5, role=Role.ATTACKER)
     assert decode(encode(own)).role == Role.ATTACKER and not own.ball_valid
+
+
+def test_a_rolling_ball_slows_down_as_the_exponential_decay_says() -> None:
+    """v(t) = v0 e^(−t/τ), x(t) = x0 + v0 τ (1 − e^(−t/τ)): one predict of 3 s and 300 of 10 ms agree
+    with the closed form; an unseen ball comes to rest v0 τ away instead of rolling on."""
+    tau = 0.8
+    x0, v0 = np.array([1.0, -2.0]), np.array([0.6, 0.3])
+    filters = [
+        BallFilter(BallFilterParameters(velocity_decay_s=tau, acceleration_sigma_m_s2=0.0)) for _ in range(2)
+    ]
+    for ball_filter in filters:
+        ball_filter.update(x0, np.eye(2) * 1e-4, 0.0)
+        ball_filter.state[2:] = v0
+    filters[0].predict(3.0)
+    for k in range(1, 301):
+        filters[1].predict(k * 0.01)
+    expected = np.concatenate([x0 + v0 * tau * (1 - math.exp(-3.0 / tau)), v0 * math.exp(-3.0 / tau)])
+    for ball_filter in filters:
+        assert ball_filter.state == pytest.approx(expected, abs=1e-12)
+    filters[0].predict(1e3)
+    assert filters[0].state[:2] == pytest.approx(x0 + v0 * tau, abs=1e-12)
+
+
+def test_position_diffusion_lets_a_nudged_ball_be_found_again() -> None:
+    """The position variance grows by D·dt. After 5 s unseen, a detection 0.3 m off at 1.3 m range moves
+    the estimate about half the way (STATIC_BALL, D = (5 cm)²/s: prior σ 11 cm against the detection's
+    10 cm), where the static filter without diffusion moves it 2 %."""
+    diffusion = 0.05**2
+    ball_filter = BallFilter(
+        BallFilterParameters(acceleration_sigma_m_s2=0.0, position_diffusion_m2_s=diffusion)
+    )
+    ball_filter.update(np.zeros(2), np.eye(2) * 1e-4, 0.0)
+    ball_filter.covariance[2:, 2:] = 0.0
+    ball_filter.predict(5.0)
+    assert ball_filter.covariance[0, 0] == pytest.approx(1e-4 + 5.0 * diffusion, rel=1e-12)
+    moved = {}
+    for name, parameters in (
+        ("static", BallFilterParameters(acceleration_sigma_m_s2=1e-4, initial_velocity_sigma_m_s=1e-3)),
+        ("episodes", STATIC_BALL),
+    ):
+        world = _world(RobotPose())
+        world.ball_filter = BallFilter(parameters)
+        for k in range(50):
+            world.observe_ball(np.array([1.0, 0.0]), k * 0.1)
+        world.observe_ball(np.array([1.3, 0.0]), 10.0)
+        ball = world.ball()
+        assert ball is not None
+        moved[name] = float(ball.position_m[0] - 1.0)
+    print(f"\nestimate moved towards a detection 0.3 m off: {moved}")
+    assert moved["episodes"] > 0.4 * 0.3 and moved["static"] < 0.03 * 0.3
