@@ -5,9 +5,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from runtime.field import RobotPose
-from runtime.strategy import Primitive, Snapshot, State, Strategy, compose, to_robot
+from runtime.strategy import Primitive, Snapshot, State, Strategy, compose, to_robot, wrap
 
 # Displacements and durations as the exported tables have them (gaits/tulip and gaits/tulip/primitives).
 PRIMITIVES = [
@@ -37,11 +38,31 @@ def snapshot(
 
 def test_no_ball_searches_with_the_head_then_turns_the_torso() -> None:
     strategy = Strategy(PRIMITIVES)
-    decisions = [strategy.decide(snapshot(0, 0, 0, None, math.inf)) for _ in range(4)]
+    decisions = [strategy.decide(snapshot(0, 0, 0, None, math.inf)) for _ in range(5)]
     assert all(d.state is State.SEARCH for d in decisions)
-    assert [d.table for d in decisions[:3]] == [None, None, None]
-    assert len({d.head_yaw_rad for d in decisions[:3]}) == 3  # left, centre, right
-    assert decisions[3].table is not None and BY_NAME[decisions[3].table].dyaw_rad != 0
+    assert [d.table for d in decisions[:4]] == [None, None, None, None]
+    assert len({d.head_yaw_rad for d in decisions[:4]}) == 3  # left, centre, right
+    assert decisions[3].head_pitch_rad > decisions[0].head_pitch_rad  # then down at the feet
+    assert decisions[4].table is not None and BY_NAME[decisions[4].table].dyaw_rad != 0
+
+
+def test_the_head_looks_at_the_ball_from_where_the_table_leaves_the_robot() -> None:
+    strategy = Strategy(PRIMITIVES)
+    p = strategy.parameters
+    near, far = (strategy.decide(snapshot(0, 0, 0, (x, 1.0), 0.0)) for x in (0.3, 4.0))
+    assert far.head_pitch_rad < near.head_pitch_rad <= p.head_pitch_range_rad[1]
+    for decision in (near, far):
+        ball = np.array([0.3 if decision is near else 4.0, 1.0])
+        moved = BY_NAME[decision.table] if decision.table else None
+        pose = compose(RobotPose(), moved.dx_m, moved.dy_m, moved.dyaw_rad) if moved else RobotPose()
+        ball_r = to_robot(pose, ball)
+        expected = math.atan2(ball_r[1], ball_r[0])
+        assert decision.head_yaw_rad == pytest.approx(
+            float(np.clip(expected, -p.head_limit_rad, p.head_limit_rad))
+        )
+        depression = math.atan2(p.camera_height_m - p.ball_radius_m, float(np.linalg.norm(ball_r)))
+        pitch = float(np.clip(depression - p.look_below_centre_rad, *p.head_pitch_range_rad))
+        assert decision.head_pitch_rad == pytest.approx(pitch)
 
 
 def test_ball_far_ahead_walks_forward() -> None:
@@ -75,17 +96,18 @@ def test_not_aligned_with_the_goal_turns_around_the_ball_first() -> None:
 
 
 def test_attacker_in_front_of_the_ball_goes_around_it_not_through_it() -> None:
-    """Robot between ball and goal, facing the ball: the way to the approach point passes the ball."""
+    """Robot between ball and goal, facing the ball: it goes around the ball to a kick behind it."""
     strategy = Strategy(PRIMITIVES)
     robot, ball = RobotPose(1.0, 0.0, math.pi), np.array([0.0, 0.0])
-    for _ in range(30):
+    for _ in range(80):
         decision = strategy.decide(Snapshot(robot, ball, 0.0))
         assert decision.table is not None
-        if decision.state is not State.APPROACH:
+        if decision.state in (State.KICK, State.SHOOT):
             break
         p = BY_NAME[decision.table]
         robot = compose(robot, p.dx_m, p.dy_m, p.dyaw_rad)
-        assert float(np.hypot(robot.x_m - ball[0], robot.y_m - ball[1])) > 0.25
+        assert float(np.hypot(robot.x_m - ball[0], robot.y_m - ball[1])) > 0.2
+    assert decision.state is State.KICK
     assert robot.x_m < ball[0]  # now behind the ball
 
 
@@ -111,3 +133,52 @@ def test_defender_moves_between_ball_and_own_goal() -> None:
     print(f"defender at ({robot.x_m:.2f}, {robot.y_m:.2f}): {across:.2f} m off the line, {along:.2f} m out")
     assert across < 0.35 and 0.5 < along < float(np.linalg.norm(ball - own))
     assert to_robot(robot, ball)[0] > 0  # facing the ball
+
+
+def test_fine_steps_do_not_walk_the_feet_into_the_ball() -> None:
+    """The ball beside the right foot and the kick pose behind and to the right: a side step to the right
+    would push the ball away (as MuJoCo showed), so the robot first makes room."""
+    strategy = Strategy(PRIMITIVES)
+    assert strategy.pushes_ball(np.array([0.0, -0.3]), BY_NAME["step_right"])
+    assert not strategy.pushes_ball(np.array([0.0, -0.3]), BY_NAME["step_left"])
+    assert not strategy.pushes_ball(np.array([0.31, -0.09]), BY_NAME["step_forward"])  # onto the kick point
+    assert strategy.pushes_ball(np.array([0.31, -0.09]), BY_NAME["walk_forward_short"])  # over the ball
+    for ball in (np.array([0.02, -0.3]), np.array([0.0, 0.3]), np.array([0.35, 0.0])):
+        decision = strategy.decide(Snapshot(RobotPose(0.0, 0.0, 0.0), ball, 0.0))
+        assert decision.state is State.ALIGN and decision.table is not None
+        assert not strategy.pushes_ball(ball, BY_NAME[decision.table]), decision
+
+
+def test_turning_around_the_ball_reaches_the_kick_pose_without_touching_it() -> None:
+    """From every side of the ball, 1 m away and facing anywhere, the ALIGN steps (played exactly)
+    bring the ball to a foot's kick point with the heading on goal, never walking the feet into it
+    and never into the disc in front of it. The kick comes with the ball within the kick tolerance, or
+    within twice that when the primitives cannot get closer ("as close as the primitives get")."""
+    ball, goal = np.array([0.0, 0.0]), np.array([4.5, 0.0])
+    exact = rough = 0
+    for bearing_deg in range(0, 360, 45):
+        for yaw_deg in (0, 120, -100):
+            strategy = Strategy(PRIMITIVES)
+            p = strategy.parameters
+            b = math.radians(bearing_deg)
+            robot = RobotPose(math.cos(b), math.sin(b), math.radians(yaw_deg))
+            for _ in range(80):
+                decision = strategy.decide(Snapshot(robot, ball, 0.0))
+                primitive = BY_NAME[decision.table]
+                if primitive.kick_foot is not None:
+                    break
+                assert not strategy.pushes_ball(to_robot(robot, ball), primitive)
+                robot = compose(robot, primitive.dx_m, primitive.dy_m, primitive.dyaw_rad)
+                off_disc = math.hypot(robot.x_m - p.orbit_centre_ahead_m, robot.y_m) - p.orbit_radius_m
+                assert off_disc > -0.02, (bearing_deg, yaw_deg, robot)
+            assert primitive.kick_foot is not None, (bearing_deg, yaw_deg, robot, decision)
+            offset = np.abs(to_robot(robot, ball) - strategy.kick_point(primitive.kick_foot))
+            within = offset <= np.array(p.kick_tolerance_m)
+            exact += bool(np.all(within))
+            rough += not np.all(within)
+            assert decision.state in (State.KICK, State.SHOOT) or decision.reason.startswith("as close")
+            assert np.all(offset <= 2 * np.array(p.kick_tolerance_m)), (bearing_deg, yaw_deg, offset)
+            heading = math.atan2(goal[1] - ball[1], goal[0] - ball[0])
+            assert abs(wrap(robot.yaw_rad - heading)) <= p.kick_heading_tolerance_rad
+    print(f"\nkicks with the ball within the tolerance: {exact}, within twice it: {rough}")
+    assert exact > rough
