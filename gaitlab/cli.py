@@ -33,7 +33,7 @@ def _demo(args: argparse.Namespace) -> int:
 
     robot = load_robot(args.robot)
     print(format_robot_info(robot))
-    print(f"\n[1/4] {robot.name} standing for {args.duration:g} s in MuJoCo (PD at 1 kHz, headless)")
+    print(f"\n[1/5] {robot.name} standing for {args.duration:g} s in MuJoCo (PD at 1 kHz, headless)")
     standing = simulate_standing(robot, args.duration)
     print(
         f"  max torso tilt {np.degrees(standing.max_tilt_rad):.2f} deg, joint error RMS "
@@ -41,22 +41,40 @@ def _demo(args: argparse.Namespace) -> int:
         f"{standing.foot_force_N['right']:.0f} N, MuJoCo warnings: {standing.warnings or 'none'}"
     )
     out = Path("build/tables")
-    print(f"\n[2/4] checking and exporting the shipped gaits to {out}/")
+    print(f"\n[2/5] checking and exporting the shipped gaits to {out}/")
     results = export_all(
         gait_files([Path("gaits") / robot.name]), out, ("npz",), jobs=2, progress=print_progress
     )
     failed = [r for r in results if isinstance(r, GaitlabRuntimeError) or not r.report.passed]
-    print("\n[3/4] playing the exported walk in MuJoCo (PD + gravity compensation)")
+    print("\n[3/5] playing the exported walk in MuJoCo (PD + gravity compensation)")
     tables = load_sequence([out / "walk_forward.table.npz"], robot, robot.mujoco_model.opt.timestep)
     result = play_on_mujoco(robot, tables)
     print(format_result(result, tables))
     from gaitlab.report import build_report
 
-    print("\n[4/4] building the report of the shipped behaviours (plots, checks, MuJoCo playback)")
+    print("\n[4/5] building the report of the shipped behaviours (plots, checks, MuJoCo playback)")
     behaviours = sorted((Path("gaits") / robot.name).glob("*.yaml"))  # the primitives/ subfolder is left out
     index = build_report(behaviours, Path("reports") / "gaits", simulate=True, jobs=2)
     print(f"  open {index.resolve()}")
-    return EXIT_CHECK_FAILED if failed or result.fell else EXIT_OK
+    print("\n[5/5] the dribble-and-kick challenge: retiming the strategy's gaits, then one episode in MuJoCo")
+    episode = _demo_episode(Path("gaits") / robot.name, out, Path("reports") / "episode.rrd")
+    return EXIT_CHECK_FAILED if failed or result.fell or episode != EXIT_OK else EXIT_OK
+
+
+def _demo_episode(robot_gaits: Path, tables: Path, record: Path) -> int:
+    """Retime the strategy's gaits (not the kicks) into `tables`, then run and record one attacker episode."""
+    from gaitlab.episodes import RETIMED_GAITS, episodes_command, gait_sources
+    from gaitlab.retime import ZMP_EXCURSION_M, retime_gait
+
+    for source in gait_sources(robot_gaits, RETIMED_GAITS):
+        retimed = retime_gait(source, None, tables, "full", zmp_excursion_m=ZMP_EXCURSION_M)
+        verdict = (
+            f"{retimed.original_duration_s:.1f} s -> {retimed.retimed_duration_s:.1f} s"
+            if retimed.passed
+            else f"NOT RETIMED ({retimed.message})"
+        )
+        print(f"  {retimed.gait}: {verdict}")
+    return episodes_command(tables, 1, 1, 900.0, "attacker", 1, record, None)
 
 
 def _expand(args: argparse.Namespace) -> int:
@@ -184,6 +202,14 @@ def _report(args: argparse.Namespace) -> int:
     return report_command(args)
 
 
+def _episodes(args: argparse.Namespace) -> int:
+    from gaitlab.episodes import episodes_command
+
+    return episodes_command(
+        args.tables, args.count, args.seed, args.time_limit, args.role, args.jobs, args.record, args.json
+    )
+
+
 def _view(args: argparse.Namespace) -> int:
     from gaitlab.view import view_command
 
@@ -301,6 +327,24 @@ def build_parser() -> argparse.ArgumentParser:
         "--save", type=Path, metavar="OUT.rrd", help="write the recording to this file (opens no viewer)"
     )
     view.set_defaults(run=_view)
+
+    episodes = commands.add_parser(
+        "episodes",
+        help="soccer episodes in MuJoCo from random starts: vision, localization and strategy pick the tables",
+    )
+    episodes.add_argument(
+        "--tables", type=Path, default=Path("build/tables"), help="folder of exported (and retimed) tables"
+    )
+    episodes.add_argument("--count", type=int, default=10, help="episodes (random starts)")
+    episodes.add_argument("--seed", type=int, default=1, help="seed of the starts and the noise")
+    episodes.add_argument("--time-limit", type=float, default=900.0, help="simulated time per episode [s]")
+    episodes.add_argument("--role", choices=["attacker", "defender"], default="attacker")
+    episodes.add_argument("--jobs", type=int, default=2, help="episodes run in parallel (worker processes)")
+    episodes.add_argument(
+        "--record", type=Path, metavar="OUT.rrd", help="rerun recording of the first episode"
+    )
+    episodes.add_argument("--json", type=Path, metavar="OUT.json", help="write every episode's figures here")
+    episodes.set_defaults(run=_episodes)
 
     demo = commands.add_parser(
         "demo", help="the main job: robot summary, standing, check + export, walk in MuJoCo"

@@ -1,7 +1,7 @@
 """Rerun recordings of gaits (`gaitlab view`) and of MuJoCo runs (`gaitlab play --record`).
 
-The only module that imports rerun, and only inside its functions (importing rerun takes ~0.4 s;
-`import gaitlab.view` does not pay it). Whole trajectories are sent as columns (`send_columns`):
+Rerun is imported only inside functions, here and in `gaitlab.episode_recording` (importing rerun
+takes ~0.4 s; `import gaitlab.view` does not pay it). Whole trajectories are sent as columns (`send_columns`):
 logging everything below one `log` call per entity and sample costs ~8 ms a sample, columns ~40 µs
 (tests/bench/test_bench_view.py). Recordings are written to an `.rrd` file with
 `RecordingStream.save` (no viewer); a viewer is spawned only when asked for and a display exists.
@@ -142,10 +142,10 @@ def record_scene(
         out = default_recording_path(source or Path(scene.gait))
     blueprint = _gait_blueprint(scene.robot)
     rec = rr.RecordingStream(APP_ID)
-    _open(rec, out, viewer, blueprint)
+    open_sinks(rec, out, viewer, blueprint)
     rec.send_recording_name(f"{scene.gait} ({scene.robot.name})")
     log_gait(rec, scene)
-    _close(rec, viewer)
+    close_sinks(rec, viewer)
     return out
 
 
@@ -163,12 +163,12 @@ def record_playback(
 
     viewer = spawn and display_available() and _spawn_viewer()
     rec = rr.RecordingStream(APP_ID)
-    _open(rec, out, viewer, _playback_blueprint(robot))
+    open_sinks(rec, out, viewer, _playback_blueprint(robot))
     rec.send_recording_name(
         f"playback of {', '.join(table_names) if table_names else 'tables'} ({robot.name})"
     )
     log_playback(rec, result, robot, table_names)
-    _close(rec, viewer)
+    close_sinks(rec, viewer)
     return out
 
 
@@ -212,7 +212,7 @@ def _spawn_viewer() -> bool:
     return True
 
 
-def _open(rec: rr.RecordingStream, out: Path | None, viewer: bool, blueprint: Any) -> None:
+def open_sinks(rec: rr.RecordingStream, out: Path | None, viewer: bool, blueprint: Any) -> None:
     """Attach the sinks: the spawned viewer and/or the file `out`."""
     import rerun as rr
 
@@ -227,7 +227,7 @@ def _open(rec: rr.RecordingStream, out: Path | None, viewer: bool, blueprint: An
         rec.save(out, default_blueprint=blueprint)
 
 
-def _close(rec: rr.RecordingStream, viewer: bool) -> None:
+def close_sinks(rec: rr.RecordingStream, viewer: bool) -> None:
     rec.flush()
     if not viewer:
         rec.disconnect()

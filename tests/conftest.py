@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from runtime.robot.model import Robot, load_robot, robots_directory
+from tests.rendering import run_gaitlab
 
 REPOSITORY = Path(__file__).resolve().parents[1]
 
@@ -33,4 +34,18 @@ def exported_tables(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("tables")
     results = export_all(gait_files([REPOSITORY / "gaits" / "tulip"]), out, ("npz",), jobs=2)
     assert all(isinstance(r, ExportResult) and r.report.passed for r in results)
+    return out
+
+
+@pytest.fixture(scope="session")
+def soccer_tables(exported_tables: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The retimed tables of the strategy's gaits (`gaitlab retime`), the kicks and the standing table."""
+    from gaitlab.episodes import KICKS, RETIMED_GAITS, gait_sources
+
+    out = tmp_path_factory.mktemp("soccer_tables")
+    files = gait_sources(REPOSITORY / "gaits" / "tulip", RETIMED_GAITS)
+    done = run_gaitlab("retime", *map(str, files), "--out", str(out), timeout_s=600)
+    assert done.returncode == 0, done.stderr[-3000:]
+    for name in (*KICKS, "stand"):
+        shutil.copy(exported_tables / f"{name}.table.npz", out)
     return out

@@ -1,5 +1,6 @@
 """Render MuJoCo frames in a child process: MUJOCO_GL must be set before mujoco is first imported,
-and other test modules import it (with the GLFW default, which needs a display) long before."""
+and other test modules import it (with the GLFW default, which needs a display) long before. The same
+holds for the gaitlab commands that render (`gaitlab episodes`): `run_gaitlab` runs them in a child."""
 
 from __future__ import annotations
 
@@ -30,3 +31,19 @@ def run_renderer(module: str, request: Path, result: Path) -> dict[str, np.ndarr
         pytest.fail(f"rendering failed (MUJOCO_GL={environment['MUJOCO_GL']}):\n{done.stderr[-3000:]}")
     with np.load(result) as frames:
         return {key: frames[key] for key in frames.files}
+
+
+def run_gaitlab(*arguments: str, timeout_s: float = 1800) -> subprocess.CompletedProcess[str]:
+    """`gaitlab ARGUMENTS...` in a child process with MUJOCO_GL=egl (unless set); output captured."""
+    environment = dict(os.environ)
+    environment.setdefault("MUJOCO_GL", "egl")
+    code = "import sys; from gaitlab.cli import main; sys.exit(main(sys.argv[1:]))"
+    return subprocess.run(
+        [sys.executable, "-c", code, *arguments],
+        cwd=REPOSITORY,
+        env=environment,
+        capture_output=True,
+        text=True,
+        timeout=timeout_s,
+        check=False,
+    )

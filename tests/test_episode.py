@@ -1,4 +1,4 @@
-"""Kinematic soccer episodes: world model → strategy → table on the field (runtime/episode.py)."""
+"""Kinematic soccer episodes: world model → strategy → table on the field (runtime/kinematic_episode.py)."""
 
 from __future__ import annotations
 
@@ -7,25 +7,12 @@ from pathlib import Path
 
 import numpy as np
 
-from runtime.episode import KinematicEpisode, load_primitives, run_kinematic_episode
+from gaitlab.episodes import DEFAULT_GAITS
+from runtime.episode import load_primitives
 from runtime.field import RobotPose, load_field
+from runtime.kinematic_episode import KinematicEpisode, run_kinematic_episode
 
-NAMES = [
-    "step_forward",
-    "walk_forward_short",
-    "walk_forward",
-    "step_backward",
-    "step_left",
-    "step_right",
-    "step_diagonal_left",
-    "step_diagonal_right",
-    "turn_left_15",
-    "turn_right_15",
-    "turn_left",
-    "turn_right",
-    "kick_left",
-    "kick_right",
-]
+NAMES = list(DEFAULT_GAITS)
 EPISODES = 12
 TIME_LIMIT_S = 1500.0
 
@@ -49,11 +36,11 @@ def test_a_kick_at_the_foot_moves_the_ball_towards_the_heading(exported_tables: 
         np.random.default_rng(0),
     )
     kick = next(p for p in primitives if p.name == "kick_right")
-    assert episode._kick(kick) is None
+    assert episode.kick(kick) is None
     assert 0.8 < episode.ball_m[0] < 1.9 and abs(episode.ball_m[1]) < 0.4
     miss = next(p for p in primitives if p.name == "kick_left")  # the ball is now far from the left foot
     before = episode.ball_m.copy()
-    episode._kick(miss)
+    episode.kick(miss)
     assert np.array_equal(episode.ball_m, before)
 
 

@@ -9,12 +9,12 @@ FORBIDDEN = ("casadi", "toppra", "rerun", "gaitlab", "matplotlib")
 
 
 def test_runtime_and_controllers_do_not_load_the_offline_side() -> None:
+    """Every module of both packages (found, not listed), imported together."""
     code = (
-        "import sys, runtime, controllers, runtime.robot.model, runtime.backends.mujoco_sim, runtime.standing, controllers.pd\n"
-        "import runtime.player, runtime.playback, runtime.safety, runtime.link.udp_backend, runtime.link.sim_server\n"
-        "import runtime.field, runtime.vision, runtime.localization, runtime.world_model, runtime.team_message\n"
-        "import runtime.strategy, runtime.episode\n"
-        "import controllers.gravity, controllers.limits\n"
+        "import importlib, pkgutil, sys, runtime, controllers\n"
+        "for package in (runtime, controllers):\n"
+        "    for module in pkgutil.walk_packages(package.__path__, package.__name__ + '.'):\n"
+        "        importlib.import_module(module.name)\n"
         "from runtime.robot.model import load_robot\n"
         "load_robot('tulip').mujoco_model\n"
         f"print(sorted(m for m in sys.modules if m.split('.')[0] in {FORBIDDEN!r}))"

@@ -429,17 +429,17 @@ def test_torso_pose_of_the_standing_robot_is_above_the_feet(tulip: Robot) -> Non
     assert 0.5 < pose[0, 2, 3] < 1.2
 
 
-def test_rerun_is_imported_by_gaitlab_view_only() -> None:
+def test_rerun_is_imported_only_by_the_recording_writers() -> None:
     offenders = []
     for folder in ("gaitlab", "runtime", "controllers"):
         for path in (REPOSITORY / folder).rglob("*.py"):
-            if path.relative_to(REPOSITORY).as_posix() == "gaitlab/view.py":
+            if path.relative_to(REPOSITORY).as_posix() in ("gaitlab/view.py", "gaitlab/episode_recording.py"):
                 continue
             text = path.read_text()
             if "import rerun" in text or "from rerun" in text:
                 offenders.append(str(path))
     assert offenders == []
-    code = "import sys, gaitlab.recording; print('rerun' in sys.modules)"
+    code = "import sys, gaitlab.recording, gaitlab.episodes; print('rerun' in sys.modules)"
     result = subprocess.run(
         [sys.executable, "-c", code],
         capture_output=True,

@@ -1,0 +1,284 @@
+"""`gaitlab episodes`: the dribble-and-kick challenge from random starts, in MuJoCo with rendered vision.
+
+Each episode builds the field scene with the robot and the ball at a seeded random start, and runs
+`runtime.simulated_episode.SimulatedEpisode` (the attacker of the paper's Fig. 4, or the defender)
+until a goal, an own goal, a fall or the time limit. Episodes run in worker processes (`--jobs`); one of
+them can be recorded for rerun (`--record`: camera, detections, particle cloud, chosen gaits). The
+joint tables come from `gaitlab export` and `gaitlab retime`: for every gait of `RETIMED_GAITS` the
+retimed table `<gait>_retimed.table.npz` when there is one, else `<gait>.table.npz`; the kicks and the
+standing table as exported.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import asdict, dataclass
+from multiprocessing import get_context
+from pathlib import Path
+from typing import Literal
+
+from gaitlab.errors import UsageError
+from gaitlab.files import write_atomically
+
+DEFAULT_GAITS = (
+    "step_forward",
+    "walk_forward_short",
+    "walk_forward",
+    "step_backward",
+    "step_left",
+    "step_right",
+    "step_diagonal_left",
+    "step_diagonal_right",
+    "turn_left_15",
+    "turn_right_15",
+    "turn_left",
+    "turn_right",
+    "kick_left",
+    "kick_right",
+)
+"""The tables the strategy chooses from: the motion primitives, the long walk and turns, the kicks."""
+KICKS = ("kick_left", "kick_right")
+RETIMED_GAITS = tuple(gait for gait in DEFAULT_GAITS if gait not in KICKS)
+"""The gaits played retimed. The kicks keep their designed timing: retiming slows their kick phase from
+0.35 to 0.54 s (the 20 mm ZMP-excursion limit), and the ball then travels 0.8 m instead of 1.35 m."""
+STAND = "stand"
+RETIMED = "_retimed"
+SUFFIX = ".table.npz"
+
+
+def gait_sources(robot_gaits: Path, gaits: tuple[str, ...] = DEFAULT_GAITS) -> list[Path]:
+    """The phase file of every gait in `robot_gaits` (e.g. gaits/tulip) or its `primitives/` folder."""
+    sources = []
+    for gait in gaits:
+        candidates = (robot_gaits / f"{gait}.yaml", robot_gaits / "primitives" / f"{gait}.yaml")
+        found = next((path for path in candidates if path.is_file()), None)
+        if found is None:
+            raise UsageError(f"{robot_gaits}: no phase file for the gait {gait}")
+        sources.append(found)
+    return sources
+
+
+def find_tables(folder: Path, gaits: tuple[str, ...] = DEFAULT_GAITS) -> dict[str, Path]:
+    """Table file per gait (retimed preferred) plus the standing table, keyed by table name."""
+    if not folder.is_dir():
+        raise UsageError(
+            f"{folder}: no such folder of joint tables (run `gaitlab export` and `gaitlab retime`)"
+        )
+    found: dict[str, Path] = {}
+    missing = []
+    for gait in (*gaits, STAND):
+        for name in (gait + RETIMED, gait) if gait in RETIMED_GAITS else (gait,):
+            path = folder / f"{name}{SUFFIX}"
+            if path.is_file():
+                found[name] = path
+                break
+        else:
+            missing.append(gait)
+    if missing:
+        raise UsageError(
+            f"{folder}: no joint table for {', '.join(missing)} (expected <gait>{RETIMED}{SUFFIX} or <gait>{SUFFIX}; "
+            "run `gaitlab export gaits/ --out DIR` and `gaitlab retime gaits/ --out DIR`)"
+        )
+    return found
+
+
+@dataclass(frozen=True)
+class EpisodeSpec:
+    """One episode to run: its start in F (robot x, y [m], yaw [rad]; ball x, y [m]) and settings."""
+
+    index: int
+    robot_xy_yaw: tuple[float, float, float]
+    ball_xy_m: tuple[float, float]
+    seed: int
+    time_limit_s: float
+    role: Literal["attacker", "defender"]
+    robot_name: str
+    field_name: str
+    tables: dict[str, str]
+    record: str | None = None
+
+
+@dataclass(frozen=True)
+class EpisodeSummary:
+    """What one episode did: outcome, simulated and wall time [s], tables, kicks, final positions in F."""
+
+    index: int
+    robot_xy_yaw: tuple[float, float, float]
+    ball_xy_m: tuple[float, float]
+    outcome: str
+    time_s: float
+    wall_s: float
+    tables: int
+    kicks: int
+    decisions: int
+    final_robot_xy_yaw: tuple[float, float, float]
+    final_ball_xy_m: tuple[float, float]
+    localization_error_m: float
+    """Distance between the estimated and the true robot position at the end [m]."""
+    record: str | None
+    loop_wall_s: dict[str, float]
+    """Wall time per part of the loop [s]: tables (MuJoCo physics and the controller), render (the head
+    camera), observe (render + vision + localization + ball filter), strategy."""
+
+    def line(self) -> str:
+        x, y, yaw = self.robot_xy_yaw
+        bx, by = self.ball_xy_m
+        return (
+            f"episode {self.index:2d}: robot ({x:+.2f}, {y:+.2f}, {math.degrees(yaw):+4.0f} deg) ball ({bx:+.2f}, {by:+.2f}): "
+            f"{self.outcome:8s} {self.time_s:6.0f} s simulated ({self.wall_s:4.0f} s wall, {self.time_s / self.wall_s:4.1f}x real time), "
+            f"{self.tables} tables, {self.kicks} kicks, pose error {self.localization_error_m:.2f} m"
+        )
+
+
+def run_episode(spec: EpisodeSpec) -> EpisodeSummary:
+    """Run one episode (in this process: MUJOCO_GL must already be set) and summarize it."""
+    import numpy as np
+
+    from runtime.field import RobotPose, load_field
+    from runtime.robot.model import load_robot
+    from runtime.simulated_episode import SimulatedEpisode
+    from runtime.table import read_table
+    from runtime.table_check import validate_table
+    from runtime.vision import load_vision_config
+
+    started = time.perf_counter()
+    robot = load_robot(spec.robot_name)
+    period_s = robot.mujoco_model.opt.timestep
+    tables = {}
+    for name, path in spec.tables.items():
+        table = read_table(Path(path))
+        validate_table(table, robot, Path(path), period_s)
+        tables[name] = table
+    episode = SimulatedEpisode(
+        robot,
+        load_field(spec.field_name),
+        load_vision_config(spec.robot_name),
+        tables,
+        RobotPose(*spec.robot_xy_yaw),
+        np.array(spec.ball_xy_m),
+        np.random.default_rng(spec.seed),
+        role=spec.role,
+        keep_frames=spec.record is not None,
+    )
+    try:
+        result = episode.run(spec.time_limit_s)
+    finally:
+        episode.close()
+    if spec.record is not None:
+        from gaitlab.episode_recording import record_episode
+
+        record_episode(episode, result, Path(spec.record))
+    truth, ball = episode.truth()
+    estimate = episode.world_model.robot_pose
+    return EpisodeSummary(
+        spec.index,
+        spec.robot_xy_yaw,
+        spec.ball_xy_m,
+        result.outcome,
+        result.time_s,
+        time.perf_counter() - started,
+        result.tables,
+        result.kicks,
+        len(result.steps),
+        (truth.x_m, truth.y_m, truth.yaw_rad),
+        (float(ball[0]), float(ball[1])),
+        math.hypot(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m),
+        spec.record,
+        dict(episode.wall_s),
+    )
+
+
+def episode_specs(
+    count: int,
+    seed: int,
+    time_limit_s: float,
+    role: Literal["attacker", "defender"],
+    robot_name: str,
+    field_name: str,
+    tables: dict[str, Path],
+    record: Path | None,
+) -> list[EpisodeSpec]:
+    """`count` episodes from `runtime.episode.random_starts(seed)`; the first is recorded if `record`."""
+    from runtime.episode import random_starts
+    from runtime.field import load_field
+
+    starts = random_starts(load_field(field_name), count, seed)
+    return [
+        EpisodeSpec(
+            index,
+            (robot.x_m, robot.y_m, robot.yaw_rad),
+            (float(ball[0]), float(ball[1])),
+            seed * 1000 + index,
+            time_limit_s,
+            role,
+            robot_name,
+            field_name,
+            {name: str(path) for name, path in tables.items()},
+            str(record) if record is not None and index == 0 else None,
+        )
+        for index, (robot, ball) in enumerate(starts)
+    ]
+
+
+def run_episodes(specs: list[EpisodeSpec], jobs: int) -> list[EpisodeSummary]:
+    """Run `specs` on `jobs` worker processes, printing each episode's line as it finishes."""
+    os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering; must precede the first mujoco import
+    summaries = []
+    with ProcessPoolExecutor(
+        max_workers=max(1, min(jobs, len(specs))), mp_context=get_context("spawn")
+    ) as pool:
+        futures = [pool.submit(run_episode, spec) for spec in specs]
+        for future in as_completed(futures):
+            summary = future.result()
+            print(summary.line(), flush=True)
+            summaries.append(summary)
+    return sorted(summaries, key=lambda s: s.index)
+
+
+def episodes_command(
+    tables_folder: Path,
+    count: int,
+    seed: int,
+    time_limit_s: float,
+    role: Literal["attacker", "defender"],
+    jobs: int,
+    record: Path | None,
+    json_out: Path | None,
+    robot_name: str = "tulip",
+    field_name: str = "robocup_2012_adult",
+) -> int:
+    """The command: run, print the score, write `json_out`; exit 1 on a fall or an own goal."""
+    if count < 1:
+        raise UsageError(f"--count must be at least 1, found {count}")
+    if not time_limit_s > 0:
+        raise UsageError(f"--time-limit must be positive, found {time_limit_s}")
+    tables = find_tables(tables_folder)
+    specs = episode_specs(count, seed, time_limit_s, role, robot_name, field_name, tables, record)
+    print(
+        f"{count} {role} episode(s) in MuJoCo, up to {time_limit_s:.0f} s each, {jobs} worker(s); tables from {tables_folder}/",
+        flush=True,
+    )
+    started = time.perf_counter()
+    summaries = run_episodes(specs, jobs)
+    wall = time.perf_counter() - started
+    goals = [s for s in summaries if s.outcome == "goal"]
+    falls = sum(s.outcome == "fell" for s in summaries)
+    own_goals = sum(s.outcome == "own_goal" for s in summaries)
+    simulated = sum(s.time_s for s in summaries)
+    print(
+        f"scored {len(goals)} of {count} within {time_limit_s:.0f} s"
+        + (f" (goal times {', '.join(f'{s.time_s:.0f}' for s in goals)} s)" if goals else "")
+        + f"; falls {falls}, own goals {own_goals}; {simulated:.0f} s simulated in {wall:.0f} s wall "
+        f"({simulated / wall:.1f}x real time with {jobs} worker(s))"
+    )
+    for summary in summaries:
+        if summary.record:
+            print(f"wrote {summary.record} (open with: rerun {summary.record})")
+    if json_out is not None:
+        document = {"episodes": [asdict(s) for s in summaries], "wall_s": wall}
+        write_atomically(json_out, (json.dumps(document, indent=1) + "\n").encode())
+    return 1 if falls or own_goals else 0

@@ -1,0 +1,98 @@
+"""One camera frame into the world model: detections to the localization and the ball filter.
+
+The camera pose the detector needs is expressed in the robot's ground frame R, from what the robot
+itself measures: the joint angles (leg and head forward kinematics) and the IMU's roll and pitch. R is
+the midpoint of the two soles on the ground, x along their mean heading; both feet must be on the
+floor (the robot observes between tables, standing). Nothing of where the robot is on the field enters.
+
+Frames and units: R as `runtime.localization`; lengths [m], angles [rad], times [s].
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from runtime.localization import post_observations
+from runtime.robot.model import Robot
+from runtime.vision import CameraPose, Detections, Detector
+from runtime.world_model import WorldModel
+
+IN_VIEW_MARGIN_PX = 30
+"""A ball estimate this far inside the image edges counts as in plain view [px]."""
+IN_VIEW_RANGE_M = 4.0
+"""Up to this range the detector finds a ball in view reliably (tests/test_vision.py) [m]."""
+
+
+def camera_pose_in_robot(
+    robot: Robot, q_robot_rad: np.ndarray, quat_torso_to_world_wxyz: np.ndarray, frame: str
+) -> CameraPose:
+    """Pose of camera `frame` in R from joint angles [rad] (robot order) and the torso's IMU attitude."""
+    import pinocchio as pin
+
+    model = robot.pinocchio_fixed_base
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, robot.to_pinocchio(q_robot_rad))
+    w, x, y, z = (float(c) for c in quat_torso_to_world_wxyz)
+    torso_to_world = pin.SE3(pin.Quaternion(w, x, y, z).normalized().matrix(), np.zeros(3))
+    left, right = (
+        torso_to_world * data.oMf[model.getFrameId(robot.sole_frame(side))] for side in ("left", "right")
+    )
+    origin = 0.5 * (left.translation + right.translation)
+    heading = left.rotation[:, 0] + right.rotation[:, 0]
+    yaw = math.atan2(heading[1], heading[0])
+    c, s = math.cos(yaw), math.sin(yaw)
+    world_to_robot = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+    camera = torso_to_world * data.oMf[model.getFrameId(frame)]
+    return CameraPose(world_to_robot @ (camera.translation - origin), world_to_robot @ camera.rotation)
+
+
+@dataclass(frozen=True)
+class Observation:
+    """What one frame gave: the detections (ground points in R), the camera pose in R, the time [s]."""
+
+    time_s: float
+    camera_pose: CameraPose
+    detections: Detections
+
+
+def observe_frame(
+    world_model: WorldModel, detector: Detector, image_rgb: np.ndarray, camera_pose: CameraPose, time_s: float
+) -> Observation:
+    """Detect ball, posts and line points in `image_rgb` (camera at `camera_pose` in R); weigh the
+    particles by the lines and posts, then put a seen ball into F with the updated pose estimate. A
+    ball not seen where the estimate puts it in plain view is forgotten (`WorldModel.missed_ball`);
+    otherwise an unseen ball's filter only advances to `time_s`."""
+    found = detector.detect(image_rgb, camera_pose)
+    rotation = camera_pose.rotation_camera_to_world
+    camera_yaw = math.atan2(rotation[1, 0], rotation[0, 0])
+    points = found.line_points.points_on_ground_m[:, :2]
+    world_model.localization.update(
+        points if len(points) else None, post_observations(found.posts, camera_yaw)
+    )
+    ball = found.ball
+    if ball is not None and np.all(np.isfinite(ball.position_on_ground_m)):
+        world_model.observe_ball(ball.position_on_ground_m[:2], time_s)
+    elif _ball_expected_in_view(world_model, detector, camera_pose):
+        world_model.missed_ball(time_s)
+    else:
+        world_model.predict(time_s)
+    return Observation(time_s, camera_pose, found)
+
+
+def _ball_expected_in_view(world_model: WorldModel, detector: Detector, camera_pose: CameraPose) -> bool:
+    """Whether the own ball estimate lies well inside the image (`IN_VIEW_MARGIN_PX` from its edges)
+    and within `IN_VIEW_RANGE_M`, where the detector finds a ball reliably."""
+    ball = world_model.ball()
+    relative = world_model.ball_in_robot()
+    if ball is None or not ball.seen_by_self or relative is None:
+        return False
+    if float(np.hypot(*relative)) > IN_VIEW_RANGE_M:
+        return False
+    radius = detector.sizes.ball_diameter_m / 2
+    camera = detector.camera
+    u, v = camera.project(camera_pose.points_to_camera(np.array([relative[0], relative[1], radius])))
+    margin = IN_VIEW_MARGIN_PX
+    return bool(margin <= u <= camera.width - 1 - margin and margin <= v <= camera.height - 1 - margin)

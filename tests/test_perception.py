@@ -1,0 +1,79 @@
+"""The camera pose in R from joints and IMU (runtime/perception.py) against MuJoCo's ground truth."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from runtime.backends.mujoco_sim import MujocoSim
+from runtime.field import RobotPose, build_field_scene, load_field, place_robot
+from runtime.perception import camera_pose_in_robot
+from runtime.player import Player
+from runtime.robot.model import Robot
+from runtime.table import read_table
+from runtime.vision import CameraPose, camera_pose_from_mujoco, load_vision_config
+
+CAMERA = "left_camera"
+POSE = RobotPose(1.5, -0.7, math.radians(130))
+
+
+def _truth_in_robot(sim: MujocoSim, robot: Robot) -> CameraPose:
+    """MuJoCo's camera site, expressed in R of the true soles (midpoint, mean heading)."""
+    data = sim.data
+    soles = [sim.model.site(robot.sole_frame(side)).id for side in ("left", "right")]
+    middle = 0.5 * (data.site_xpos[soles[0]] + data.site_xpos[soles[1]])
+    heading = sum(data.site_xmat[i].reshape(3, 3)[:, 0] for i in soles)
+    c, s = heading[0] / np.hypot(*heading[:2]), heading[1] / np.hypot(*heading[:2])
+    world_to_robot = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+    camera = camera_pose_from_mujoco(sim.model, data, CAMERA)
+    return CameraPose(
+        world_to_robot @ (camera.position_m - middle), world_to_robot @ camera.rotation_camera_to_world
+    )
+
+
+def _sim(robot: Robot) -> MujocoSim:
+    intrinsics = load_vision_config("tulip").camera
+    model = build_field_scene(
+        robot, load_field("robocup_2012_adult"), np.array([3.0, 0.0]), POSE, intrinsics
+    ).compile()
+    return MujocoSim(robot, model)
+
+
+def test_camera_pose_in_robot_matches_mujoco_standing(tulip: Robot) -> None:
+    sim = _sim(tulip)
+    for yaw_deg, pitch_deg in ((0, 0), (50, 30), (-70, 55)):
+        q = tulip.q_standing_rad.copy()
+        q[tulip.joint_index("head_yaw")] = math.radians(yaw_deg)
+        q[tulip.joint_index("head_pitch")] = math.radians(pitch_deg)
+        sim.reset(q, clearance_m=0.0)
+        place_robot(sim, POSE)
+        state = sim.read()
+        got = camera_pose_in_robot(tulip, state.q_rad, state.quat_torso_to_world_wxyz, CAMERA)
+        truth = _truth_in_robot(sim, tulip)
+        assert got.position_m == pytest.approx(truth.position_m, abs=1e-9)
+        assert got.rotation_camera_to_world == pytest.approx(truth.rotation_camera_to_world, abs=1e-9)
+
+
+def test_camera_pose_in_robot_after_a_step_in_mujoco(tulip: Robot, exported_tables: Path) -> None:
+    """After a real step, with the head moved, from the sensor readings (encoders and IMU, ideal in
+    MuJoCo): the same pose as the truth, so R needs nothing but the robot's own sensors. (Sensor noise
+    would enter here one to one.)"""
+    sim = _sim(tulip)
+    sim.reset(tulip.q_standing_rad)
+    place_robot(sim, POSE)
+    table = read_table(exported_tables / "step_diagonal_left.table.npz")
+    head = {tulip.joint_index("head_yaw"): 0.4, tulip.joint_index("head_pitch"): 0.7}
+    result = Player(tulip, sim).play([table], start=sim.read(), joint_targets_rad=head)
+    assert not result.fell
+    state = result.last_state
+    got = camera_pose_in_robot(tulip, state.q_rad, state.quat_torso_to_world_wxyz, CAMERA)
+    truth = _truth_in_robot(sim, tulip)
+    position_error = float(np.linalg.norm(got.position_m - truth.position_m))
+    relative = got.rotation_camera_to_world.T @ truth.rotation_camera_to_world
+    angle_error = math.degrees(math.acos(np.clip((np.trace(relative) - 1) / 2, -1, 1)))
+    print(f"\ncamera pose in R after a step: {position_error:.1e} m, {angle_error:.1e} deg off")
+    assert position_error < 1e-6 and angle_error < 1e-4
+    assert state.q_rad[tulip.joint_index("head_pitch")] == pytest.approx(0.7, abs=0.02)
