@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -205,8 +206,20 @@ def _report(args: argparse.Namespace) -> int:
 def _episodes(args: argparse.Namespace) -> int:
     from gaitlab.episodes import episodes_command
 
+    pose_error = None
+    if args.pose_error is not None:
+        dx, dy, dyaw_deg = args.pose_error
+        pose_error = (dx, dy, math.radians(dyaw_deg))
     return episodes_command(
-        args.tables, args.count, args.seed, args.time_limit, args.role, args.jobs, args.record, args.json
+        args.tables,
+        args.count,
+        args.seed,
+        args.time_limit,
+        args.role,
+        args.jobs,
+        args.record,
+        args.json,
+        pose_error=pose_error,
     )
 
 
@@ -344,6 +357,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--record", type=Path, metavar="OUT.rrd", help="rerun recording of the first episode"
     )
     episodes.add_argument("--json", type=Path, metavar="OUT.json", help="write every episode's figures here")
+    episodes.add_argument(
+        "--pose-error",
+        type=float,
+        nargs=3,
+        metavar=("DX", "DY", "DYAW_DEG"),
+        help="start the localization this far off the true start [m, m, deg] (default: at the start)",
+    )
     episodes.set_defaults(run=_episodes)
 
     demo = commands.add_parser(

@@ -19,7 +19,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
 from multiprocessing import get_context
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
 from gaitlab.errors import UsageError
 from gaitlab.files import write_atomically
@@ -45,6 +45,8 @@ KICKS = ("kick_left", "kick_right")
 RETIMED_GAITS = tuple(gait for gait in DEFAULT_GAITS if gait not in KICKS)
 """The gaits played retimed. The kicks keep their designed timing: retiming slows their kick phase from
 0.35 to 0.54 s (the 20 mm ZMP-excursion limit), and the ball then travels 0.8 m instead of 1.35 m."""
+WRONG_GUESS_STD_M = 0.2
+WRONG_GUESS_STD_RAD = math.radians(10)
 STAND = "stand"
 RETIMED = "_retimed"
 SUFFIX = ".table.npz"
@@ -100,6 +102,9 @@ class EpisodeSpec:
     field_name: str
     tables: dict[str, str]
     record: str | None = None
+    pose_error: tuple[float, float, float] | None = None
+    """Where the localization starts, off the true start: (dx [m], dy [m], dyaw [rad]) in F, with a
+    spread of `WRONG_GUESS_STD_M` and `WRONG_GUESS_STD_RAD`; None: at the true start."""
 
 
 @dataclass(frozen=True)
@@ -120,6 +125,9 @@ class EpisodeSummary:
     localization_error_m: float
     """Distance between the estimated and the true robot position at the end [m]."""
     record: str | None
+    pose_errors: list[tuple[float, str, float, float]]
+    """When each decision was carried out: (time [s], its table or "" for a head motion, position error
+    [m], |heading error| [rad]) of the pose estimate."""
     loop_wall_s: dict[str, float]
     """Wall time per part of the loop [s]: tables (MuJoCo physics and the controller), render (the head
     camera), observe (render + vision + localization + ball filter), strategy."""
@@ -161,6 +169,7 @@ def run_episode(spec: EpisodeSpec) -> EpisodeSummary:
         RobotPose(*spec.robot_xy_yaw),
         np.array(spec.ball_xy_m),
         np.random.default_rng(spec.seed),
+        **_initial_guess(spec),
         role=spec.role,
         keep_frames=spec.record is not None,
     )
@@ -188,8 +197,37 @@ def run_episode(spec: EpisodeSpec) -> EpisodeSummary:
         (float(ball[0]), float(ball[1])),
         math.hypot(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m),
         spec.record,
+        [
+            (
+                ended_s,
+                step.decision.table or "",
+                math.hypot(
+                    step.robot_estimate.x_m - step.robot_truth.x_m,
+                    step.robot_estimate.y_m - step.robot_truth.y_m,
+                ),
+                abs(math.remainder(step.robot_estimate.yaw_rad - step.robot_truth.yaw_rad, math.tau)),
+            )
+            for step, ended_s in zip(
+                result.steps, [later.time_s for later in result.steps[1:]] + [result.time_s], strict=True
+            )
+        ],
         dict(episode.wall_s),
     )
+
+
+def _initial_guess(spec: EpisodeSpec) -> dict[str, Any]:
+    """Keyword arguments of `SimulatedEpisode` for the localization's start."""
+    if spec.pose_error is None:
+        return {}
+    from runtime.field import RobotPose
+
+    x, y, yaw = spec.robot_xy_yaw
+    dx, dy, dyaw = spec.pose_error
+    return {
+        "initial_guess": RobotPose(x + dx, y + dy, yaw + dyaw),
+        "initial_std_m": WRONG_GUESS_STD_M,
+        "initial_std_rad": WRONG_GUESS_STD_RAD,
+    }
 
 
 def episode_specs(
@@ -201,6 +239,7 @@ def episode_specs(
     field_name: str,
     tables: dict[str, Path],
     record: Path | None,
+    pose_error: tuple[float, float, float] | None = None,
 ) -> list[EpisodeSpec]:
     """`count` episodes from `runtime.episode.random_starts(seed)`; the first is recorded if `record`."""
     from runtime.episode import random_starts
@@ -219,6 +258,7 @@ def episode_specs(
             field_name,
             {name: str(path) for name, path in tables.items()},
             str(record) if record is not None and index == 0 else None,
+            pose_error,
         )
         for index, (robot, ball) in enumerate(starts)
     ]
@@ -250,6 +290,7 @@ def episodes_command(
     json_out: Path | None,
     robot_name: str = "tulip",
     field_name: str = "robocup_2012_adult",
+    pose_error: tuple[float, float, float] | None = None,
 ) -> int:
     """The command: run, print the score, write `json_out`; exit 1 on a fall or an own goal."""
     if count < 1:
@@ -257,7 +298,7 @@ def episodes_command(
     if not time_limit_s > 0:
         raise UsageError(f"--time-limit must be positive, found {time_limit_s}")
     tables = find_tables(tables_folder)
-    specs = episode_specs(count, seed, time_limit_s, role, robot_name, field_name, tables, record)
+    specs = episode_specs(count, seed, time_limit_s, role, robot_name, field_name, tables, record, pose_error)
     print(
         f"{count} {role} episode(s) in MuJoCo, up to {time_limit_s:.0f} s each, {jobs} worker(s); tables from {tables_folder}/",
         flush=True,

@@ -154,3 +154,27 @@ def test_defender_in_mujoco(soccer_tables: Path, tmp_path: Path) -> None:
     error = _defender_error(robot, np.array(episode["final_ball_xy_m"]), own_goal)
     print(f"defender off the ball–goal line: {error:.2f} m")
     assert episode["outcome"] == "time_out" and error < 0.4
+
+
+def test_localization_recovers_from_a_wrong_start_while_playing(soccer_tables: Path, tmp_path: Path) -> None:
+    """The filter starts 2 m to the left and 90° off (spread 0.2 m, 10°) while the attacker plays in
+    MuJoCo from three random starts: from the first stop after 30 s of walking (tables that translate;
+    head sweeps and turns in place come first) the pose error stays below 0.3 m and 10°."""
+    figures = tmp_path / "wrong.json"
+    done = run_gaitlab(
+        "episodes", "--tables", str(soccer_tables), "--count", "3", "--seed", "2", "--time-limit", "120",
+        "--pose-error", "0", "2", "90", "--json", str(figures),
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr[-3000:]
+    walks = {p.name: p.duration_s for p in load_primitives(soccer_tables) if p.translation_m > 0.01}
+    for episode in json.loads(figures.read_text())["episodes"]:
+        errors = episode["pose_errors"]
+        print(
+            f"\nepisode {episode['index']}: time [s], table, position error [m], heading error [deg]: "
+            + ", ".join(
+                f"{t:.0f} {table or 'head'} {e:.2f} {math.degrees(y):.0f}" for t, table, e, y in errors
+            )
+        )
+        walked_s = np.cumsum([walks.get(table, 0.0) for _, table, _, _ in errors])
+        late = [(e, y) for (_, _, e, y), walked in zip(errors, walked_s, strict=True) if walked >= 30.0]
+        assert late and all(e < 0.3 and y < math.radians(10) for e, y in late), errors
