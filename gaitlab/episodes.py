@@ -150,17 +150,11 @@ def run_episode(spec: EpisodeSpec) -> EpisodeSummary:
     from runtime.robot.model import load_robot
     from runtime.simulated_episode import SimulatedEpisode
     from runtime.table import read_table
-    from runtime.table_check import validate_table
     from runtime.vision import load_vision_config
 
     started = time.perf_counter()
     robot = load_robot(spec.robot_name)
-    period_s = robot.mujoco_model.opt.timestep
-    tables = {}
-    for name, path in spec.tables.items():
-        table = read_table(Path(path))
-        validate_table(table, robot, Path(path), period_s)
-        tables[name] = table
+    tables = {name: read_table(Path(path)) for name, path in spec.tables.items()}  # validated by the caller
     episode = SimulatedEpisode(
         robot,
         load_field(spec.field_name),
@@ -264,6 +258,17 @@ def episode_specs(
     ]
 
 
+def _validate(tables: dict[str, Path], robot_name: str) -> None:
+    """Read and check every table against the robot before any episode starts (InputError: exit 2)."""
+    from runtime.robot.model import load_robot
+    from runtime.table import read_table
+    from runtime.table_check import validate_table
+
+    robot = load_robot(robot_name)
+    for path in tables.values():
+        validate_table(read_table(path), robot, path, robot.mujoco_model.opt.timestep)
+
+
 def run_episodes(specs: list[EpisodeSpec], jobs: int) -> list[EpisodeSummary]:
     """Run `specs` on `jobs` worker processes, printing each episode's line as it finishes."""
     os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering; must precede the first mujoco import
@@ -298,6 +303,7 @@ def episodes_command(
     if not time_limit_s > 0:
         raise UsageError(f"--time-limit must be positive, found {time_limit_s}")
     tables = find_tables(tables_folder)
+    _validate(tables, robot_name)
     specs = episode_specs(count, seed, time_limit_s, role, robot_name, field_name, tables, record, pose_error)
     print(
         f"{count} {role} episode(s) in MuJoCo, up to {time_limit_s:.0f} s each, {jobs} worker(s); tables from {tables_folder}/",

@@ -101,6 +101,10 @@ def encode_table(table: JointTable) -> bytes:
 def read_table(path: Path | str) -> JointTable:
     """Read a table with numpy alone; refuses another format, a newer version, or missing/malformed arrays."""
     path = Path(path)
+    if path.is_file() and not zipfile.is_zipfile(path):
+        raise InputError.single(
+            path, "not a joint table: not a zip archive (tables are .npz files from `gaitlab export`)"
+        )
     try:
         with np.load(path, allow_pickle=False) as archive:
             contents = {name: archive[name] for name in archive.files}

@@ -99,6 +99,19 @@ def test_missing_tables_are_named(tmp_path: Path) -> None:
     assert done.returncode == 2 and "gaitlab retime" in done.stderr and "Traceback" not in done.stderr
 
 
+def test_a_broken_table_is_refused_before_any_episode(soccer_tables: Path, tmp_path: Path) -> None:
+    for table in soccer_tables.iterdir():
+        (tmp_path / table.name).symlink_to(table)
+    broken = tmp_path / "step_left_retimed.table.npz"
+    broken.unlink()
+    broken.write_text("not a table\n")
+    out = tmp_path / "figures.json"
+    done = run_gaitlab("episodes", "--tables", str(tmp_path), "--count", "1", "--json", str(out))
+    assert done.returncode == 2, done.stdout + done.stderr
+    assert str(broken) in done.stderr and "Traceback" not in done.stderr
+    assert "episode(s) in MuJoCo" not in done.stdout and not out.exists()
+
+
 def _defender_error(robot: RobotPose, ball: np.ndarray, own_goal: np.ndarray) -> float:
     """Distance of the robot from the segment own goal → ball [m]."""
     along = ball - own_goal
