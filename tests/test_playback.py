@@ -14,7 +14,7 @@ from runtime.backends.base import RobotState
 from runtime.backends.mujoco_sim import MujocoSim
 from runtime.errors import InputError
 from runtime.playback import load_sequence, planned_displacement, play_on, play_on_mujoco
-from runtime.player import Player
+from runtime.player import JOINT_MOVE_S, Player, Reference
 from runtime.robot.model import Robot
 from runtime.safety import SafetyState
 from runtime.scenes import ball_position_m, scene_with_ball
@@ -157,6 +157,9 @@ def test_non_finite_sensor_value_sends_damping_and_nothing_non_finite(
     assert result.safety_events[0].time_s == pytest.approx(2.0, abs=2e-3)
     assert np.all(np.isfinite(result.log.tau_sent_Nm))
     assert np.all(result.log.damping[2000:]) and not np.any(result.log.damping[:2000])
+    # playing on (as a soccer episode does after every table) keeps the safe state latched
+    again = player.play(_tables(exported_tables, tulip, "stand"), duration_s=0.5, start=result.last_state)
+    assert np.all(again.log.damping) and not np.any(again.log.tau_sent_Nm)
 
 
 def test_controller_exception_sends_damping_in_the_same_cycle(exported_tables: Path, tulip: Robot) -> None:
@@ -204,3 +207,30 @@ def test_a_shove_that_topples_the_robot_is_detected_and_damped(exported_tables: 
     assert fall.state is SafetyState.FALL
     k = round(fall.time_s / 0.001)
     assert np.all(result.log.damping[k + 1 :])
+
+
+def test_pointed_joints_follow_the_cosine_profile(exported_tables: Path, tulip: Robot) -> None:
+    """The head moved while a table plays: q = q0 + (τ − sin 2πτ / 2π) Δ, q̇ = (1 − cos 2πτ) Δ / T over
+    T = JOINT_MOVE_S, then held; the table's own joints are untouched."""
+    tables = _tables(exported_tables, tulip, "stand")
+    period = 0.001
+    start = tulip.q_standing_rad.copy()
+    reference = Reference.of(tables, start, period, 0.1)
+    yaw, pitch = tulip.joint_index("head_yaw"), tulip.joint_index("head_pitch")
+    moved = reference.with_joint_moves({yaw: 0.8, pitch: -0.3}, start, period, JOINT_MOVE_S)
+    rows = round(JOINT_MOVE_S / period)
+    tau = np.arange(1, rows + 1) / rows
+    for joint, target in ((yaw, 0.8), (pitch, -0.3)):
+        delta = target - start[joint]
+        expected_q = start[joint] + (tau - np.sin(2 * np.pi * tau) / (2 * np.pi)) * delta
+        expected_qd = (1 - np.cos(2 * np.pi * tau)) * delta / JOINT_MOVE_S
+        assert moved.q_rad[:rows, joint] == pytest.approx(expected_q, abs=1e-12)
+        assert moved.qd_rad_s[:rows, joint] == pytest.approx(expected_qd, abs=1e-12)
+        assert np.all(moved.q_rad[rows:, joint] == target) and np.all(moved.qd_rad_s[rows:, joint] == 0)
+        # the rate is the derivative of the angle (central differences, O(period²))
+        numeric = np.gradient(moved.q_rad[: rows + 1, joint], period)[1:rows]
+        assert numeric == pytest.approx(
+            moved.qd_rad_s[1:rows, joint], abs=1e-4 * abs(delta) / JOINT_MOVE_S + 1e-9
+        )
+    others = [k for k in range(tulip.nq) if k not in (yaw, pitch)]
+    assert np.array_equal(moved.q_rad[:, others], reference.q_rad[:, others])
