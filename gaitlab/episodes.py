@@ -125,6 +125,9 @@ class EpisodeSummary:
     localization_error_m: float
     """Distance between the estimated and the true robot position at the end [m]."""
     record: str | None
+    ball_detections: list[tuple[float, float, bool]]
+    """Every ball the camera saw: (true distance from R [m], error of the detected ground point [m],
+    whether perception used it: it refuses a ball whose size and ground distances disagree)."""
     pose_errors: list[tuple[float, str, float, float]]
     """When each decision was carried out: (time [s], its table or "" for a head motion, position error
     [m], |heading error| [rad]) of the pose estimate."""
@@ -191,6 +194,7 @@ def run_episode(spec: EpisodeSpec) -> EpisodeSummary:
         (float(ball[0]), float(ball[1])),
         math.hypot(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m),
         spec.record,
+        list(episode.ball_detections),
         [
             (
                 ended_s,
@@ -322,6 +326,16 @@ def episodes_command(
         + f"; falls {falls}, own goals {own_goals}; {simulated:.0f} s simulated in {wall:.0f} s wall "
         f"({simulated / wall:.1f}x real time with {jobs} worker(s))"
     )
+    seen = [d for s in summaries for d in s.ball_detections]
+    for near_m, far_m in ((0.0, 1.0), (1.0, 2.0), (2.0, 4.0), (4.0, math.inf)):
+        errors = sorted(e for distance, e, used in seen if used and near_m <= distance < far_m)
+        refused = sum(not used and near_m <= distance < far_m for distance, _, used in seen)
+        if errors:
+            print(
+                f"  ball used at {near_m:.0f}-{far_m:.0f} m: {len(errors)} times, ground point off by "
+                f"{100 * errors[len(errors) // 2]:.1f} cm (median), {100 * errors[-1]:.1f} cm (worst); "
+                f"{refused} partly hidden detection(s) refused"
+            )
     for summary in summaries:
         if summary.record:
             print(f"wrote {summary.record} (open with: rerun {summary.record})")

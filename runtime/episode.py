@@ -32,6 +32,12 @@ from runtime.world_model import BallFilterParameters, WorldModel
 
 Outcome = Literal["goal", "own_goal", "fell", "time_out"]
 
+PLAY_AREA_GOAL_CLEARANCE_M = 0.2
+"""The robot keeps its feet' midpoint this far inside the goal lines: off the posts and nets (in MuJoCo a
+side step into a post felled the robot) [m]."""
+PLAY_AREA_BORDER_CLEARANCE_M = 0.3
+"""... and this far inside the carpet's edge beyond the touch lines [m]."""
+
 STATIC_BALL = BallFilterParameters(
     acceleration_sigma_m_s2=1e-4,
     initial_velocity_sigma_m_s=1e-3,
@@ -150,7 +156,18 @@ class Episode:
             primitives,
             role,
             StrategyParameters(
-                goal_m=(half, 0.0), own_goal_m=(-half, 0.0), ball_radius_m=self.referee.ball_radius_m
+                goal_m=(
+                    half + field_description.goals.depth_m / 2,
+                    0.0,
+                ),  # aim into the goal, not at its line
+                own_goal_m=(-half, 0.0),
+                ball_radius_m=self.referee.ball_radius_m,
+                play_area_half_m=(
+                    half - PLAY_AREA_GOAL_CLEARANCE_M,
+                    self.referee.half_width_m
+                    + field_description.dimensions.border_strip_width_m
+                    - PLAY_AREA_BORDER_CLEARANCE_M,
+                ),
             ),
         )
         self.world_model = world_model

@@ -17,11 +17,13 @@ import numpy as np
 
 from runtime.localization import post_observations
 from runtime.robot.model import Robot
-from runtime.vision import CameraPose, Detections, Detector
+from runtime.vision import BallDetection, CameraPose, Detections, Detector
 from runtime.world_model import WorldModel
 
 IN_VIEW_MARGIN_PX = 30
 """A ball estimate this far inside the image edges counts as in plain view [px]."""
+SIZE_GROUND_AGREEMENT = 0.25
+"""Largest relative difference of a ball's two distances (size, ground plane) for it to count as seen."""
 IN_VIEW_RANGE_M = 4.0
 """Up to this range the detector finds a ball in view reliably (tests/test_vision.py) [m]."""
 
@@ -56,15 +58,17 @@ class Observation:
     time_s: float
     camera_pose: CameraPose
     detections: Detections
+    ball_used: bool
+    """The detected ball went into the ball filter (its two distances agreed)."""
 
 
 def observe_frame(
     world_model: WorldModel, detector: Detector, image_rgb: np.ndarray, camera_pose: CameraPose, time_s: float
 ) -> Observation:
     """Detect ball, posts and line points in `image_rgb` (camera at `camera_pose` in R); weigh the
-    particles by the lines and posts, then put a seen ball into F with the updated pose estimate. A
-    ball not seen where the estimate puts it in plain view is forgotten (`WorldModel.missed_ball`);
-    otherwise an unseen ball's filter only advances to `time_s`."""
+    particles by the lines and posts, then put a seen ball into F with the updated pose estimate, if its
+    two distances agree (`_consistent`). A ball not seen at all where the estimate puts it in plain view
+    is forgotten (`WorldModel.missed_ball`); otherwise the ball filter only advances to `time_s`."""
     found = detector.detect(image_rgb, camera_pose)
     rotation = camera_pose.rotation_camera_to_world
     camera_yaw = math.atan2(rotation[1, 0], rotation[0, 0])
@@ -73,13 +77,25 @@ def observe_frame(
         points if len(points) else None, post_observations(found.posts, camera_yaw)
     )
     ball = found.ball
-    if ball is not None and np.all(np.isfinite(ball.position_on_ground_m)):
+    used = ball is not None and _consistent(ball, camera_pose)
+    if ball is not None and used:
         world_model.observe_ball(ball.position_on_ground_m[:2], time_s)
-    elif _ball_expected_in_view(world_model, detector, camera_pose):
+    elif ball is None and _ball_expected_in_view(world_model, detector, camera_pose):
         world_model.missed_ball(time_s)
-    else:
+    else:  # nothing seen, or a ball hidden in part (behind a foot): its direction is not to be trusted
         world_model.predict(time_s)
-    return Observation(time_s, camera_pose, found)
+    return Observation(time_s, camera_pose, found, used)
+
+
+def _consistent(ball: BallDetection, camera_pose: CameraPose) -> bool:
+    """Whether the distance from the ball's apparent size and the distance to where its direction meets
+    the ball-centre plane agree within `SIZE_GROUND_AGREEMENT` (a ball partly hidden by the robot's own
+    feet looks far smaller: 12 m for one 0.5 m away, measured)."""
+    ground = np.asarray(ball.position_on_ground_m, dtype=float)
+    if not np.all(np.isfinite(ground)):
+        return False
+    along_ray_m = float(np.linalg.norm(ground - camera_pose.position_m))
+    return abs(ball.distance_m - along_ray_m) <= SIZE_GROUND_AGREEMENT * along_ray_m
 
 
 def _ball_expected_in_view(world_model: WorldModel, detector: Detector, camera_pose: CameraPose) -> bool:

@@ -34,7 +34,7 @@ from runtime.localization import LocalizationParameters, ParticleFilter
 from runtime.perception import Observation, camera_pose_in_robot, observe_frame
 from runtime.player import Player
 from runtime.robot.model import Robot
-from runtime.strategy import Decision, Primitive
+from runtime.strategy import Decision, Primitive, to_robot
 from runtime.table import JointTable
 from runtime.vision import VisionConfig, build_detector
 from runtime.world_model import WorldModel
@@ -117,6 +117,9 @@ class SimulatedEpisode(Episode):
         self._soles = [model.site(robot.sole_frame(side)).id for side in ("left", "right")]
         self.keep_frames = keep_frames
         self.frames: list[Frame] = []
+        self.ball_detections: list[tuple[float, float, bool]] = []
+        """Every ball detection against the truth, in R: (true distance [m], error of the ground point
+        [m], whether perception used it)."""
         self.path: list[tuple[float, float, float]] = []
         """The true (time [s], x [m], y [m]) of R every `PATH_EVERY` periods."""
         self._verdict: Outcome | None = None
@@ -190,6 +193,13 @@ class SimulatedEpisode(Episode):
         self._timed("render", started)
         pose = camera_pose_in_robot(self.robot, state.q_rad, state.quat_torso_to_world_wxyz, CAMERA)
         observation = observe_frame(self.world_model, self.detector, image, pose, state.time_s)
+        ball = observation.detections.ball
+        if ball is not None:
+            robot, ball_xy = self.truth()
+            truth_r = to_robot(robot, ball_xy)
+            seen_r = ball.position_on_ground_m[:2]
+            error_m = float(np.hypot(*(seen_r - truth_r)))
+            self.ball_detections.append((float(np.hypot(*truth_r)), error_m, observation.ball_used))
         if self.keep_frames:
             self.frames.append(
                 Frame(image.copy(), observation, self.world_model.localization.particles.copy())

@@ -169,8 +169,9 @@ class Decision:
 class StrategyParameters:
     """Tuning of both roles. Lengths [m], angles [rad], times [s]."""
 
-    goal_m: tuple[float, float] = (4.5, 0.0)
-    """Centre of the opponent's goal mouth in F (on the goal line at +x)."""
+    goal_m: tuple[float, float] = (4.75, 0.0)
+    """Where the attacker aims in F: inside the opponent's goal at +x, behind its line (an aim point on
+    the line would send a ball lying on the line along it)."""
     own_goal_m: tuple[float, float] = (-4.5, 0.0)
     lost_after_s: float = 120.0
     """The ball counts as lost when not seen for this long (longer than the longest walk table)."""
@@ -210,6 +211,9 @@ class StrategyParameters:
     of the ball (towards the goal): the ball lies inside it, the kick poses (0.37 m from its centre) do not."""
     heading_cost_m_per_rad: float = 0.3
     """Weight of the heading error in the way left to the kick pose [m/rad]."""
+    play_area_half_m: tuple[float, float] = (4.3, 3.4)
+    """The robot's feet stay within |x| ≤ this[0] and |y| ≤ this[1] in F [m]: off the goals (posts,
+    nets) and on the carpet (the field's halves less 0.2 m; the touch lines' border strip less 0.3 m)."""
     missed_kick_m: float = 0.15
     """A rough kick after which the ball moved less than this missed it: the robot steps back before it
     kicks roughly again [m]."""
@@ -402,7 +406,7 @@ class Strategy:
 
         now = way_left_m(robot)
         ball_r = to_robot(robot, ball_m)
-        free = [w for w in self.walks if not self.pushes_ball(ball_r, w)]
+        free = [w for w in self.walks if not self.pushes_ball(ball_r, w) and self.stays_in_play(robot, w)]
         options = sorted(
             (way_left_m(compose(robot, c.dx_m, c.dy_m, c.dyaw_rad)), c.name) for c in (*self.turns, *free)
         )
@@ -523,7 +527,7 @@ class Strategy:
             if abs(bearing) > p.face_tolerance_rad:
                 return self._turn(bearing).name, f"face the target ({math.degrees(bearing):+.0f} deg)"
             fitting = [f for f in self.forwards if f.dx_m <= distance - 0.3] or self.forwards[:1]
-            walk = fitting[-1]
+            walk = next((f for f in reversed(fitting) if self.stays_in_play(robot, f)), fitting[0])
             return walk.name, f"walk to the target ({distance:.2f} m)"
         heading_error = wrap(target.yaw_rad - robot.yaw_rad)
         if heading and abs(heading_error) > p.kick_heading_tolerance_rad:
@@ -532,7 +536,7 @@ class Strategy:
         if np.all(np.abs(error) <= tol):
             return None, "there"
         ball_r = to_robot(robot, ball_m)
-        free = [walk for walk in self.walks if not self.pushes_ball(ball_r, walk)]
+        free = [w for w in self.walks if not self.pushes_ball(ball_r, w) and self.stays_in_play(robot, w)]
         best, best_cost = None, float(np.linalg.norm(error / tol))
         for walk in free:
             cost = float(np.linalg.norm((error - [walk.dx_m, walk.dy_m]) / tol))
@@ -547,6 +551,18 @@ class Strategy:
                 return room[0].name, f"make room: {room[0].name} (the ball is in the way)"
             return None, "no primitive gets closer"
         return best.name, f"step {best.name} ({error[0]:+.2f}, {error[1]:+.2f}) m"
+
+    def stays_in_play(self, robot: RobotPose, walk: Primitive) -> bool:
+        """Whether `walk` from `robot` keeps R inside `play_area_half_m` (at its middle and its end), or
+        at least brings it no farther outside (a robot already outside may walk back)."""
+        limit = np.array(self.parameters.play_area_half_m)
+
+        def outside_m(pose: RobotPose) -> float:
+            return float(np.max(np.abs([pose.x_m, pose.y_m]) - limit))
+
+        now = max(0.0, outside_m(robot))
+        ends = (compose(robot, share * walk.dx_m, share * walk.dy_m, 0.0) for share in (0.5, 1.0))
+        return all(outside_m(pose) <= now for pose in ends)
 
     def pushes_ball(self, ball_in_robot_m: np.ndarray, walk: Primitive) -> bool:
         """Whether `walk` sweeps the feet into the ball (x, y) in R [m]: the ball gets deeper into the box

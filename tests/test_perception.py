@@ -10,11 +10,13 @@ import pytest
 
 from runtime.backends.mujoco_sim import MujocoSim
 from runtime.field import RobotPose, build_field_scene, load_field, place_robot
-from runtime.perception import camera_pose_in_robot
+from runtime.localization import ParticleFilter
+from runtime.perception import camera_pose_in_robot, observe_frame
 from runtime.player import Player
 from runtime.robot.model import Robot
 from runtime.table import read_table
-from runtime.vision import CameraPose, camera_pose_from_mujoco, load_vision_config
+from runtime.vision import CameraPose, build_detector, camera_pose_from_mujoco, load_vision_config
+from runtime.world_model import WorldModel
 
 CAMERA = "left_camera"
 POSE = RobotPose(1.5, -0.7, math.radians(130))
@@ -77,3 +79,48 @@ def test_camera_pose_in_robot_after_a_step_in_mujoco(tulip: Robot, exported_tabl
     print(f"\ncamera pose in R after a step: {position_error:.1e} m, {angle_error:.1e} deg off")
     assert position_error < 1e-6 and angle_error < 1e-4
     assert state.q_rad[tulip.joint_index("head_pitch")] == pytest.approx(0.7, abs=0.02)
+
+
+def _frame_with_ball(hidden_share: float) -> tuple[np.ndarray, CameraPose]:
+    """A 320×240 frame of carpet with the ball 1.2 m ahead (exact silhouette), its lower `hidden_share`
+    painted grey as if behind the robot's foot; the camera 1.24 m up, pitched 40° down, in R."""
+    field = load_field("robocup_2012_adult")
+    camera = build_detector(load_vision_config("tulip"), field.feature_sizes()).camera
+    pitch = math.radians(40)
+    rotation = np.array(
+        [[math.cos(pitch), 0, math.sin(pitch)], [0, 1, 0], [-math.sin(pitch), 0, math.cos(pitch)]]
+    )
+    pose = CameraPose(np.array([0.0, 0.0, 1.24]), rotation)
+    radius = field.ball.diameter_m / 2
+    centre = pose.points_to_camera(np.array([1.2, 0.0, radius]))
+    cone = math.asin(radius / float(np.linalg.norm(centre)))
+    inside = camera.ray_map @ (centre / np.linalg.norm(centre)) > math.cos(cone)
+    image = np.empty((camera.height, camera.width, 3))
+    image[:] = field.colours.carpet_rgb
+    image[inside] = field.ball.colour_rgb
+    rows = np.flatnonzero(inside.any(axis=1))
+    hidden_from = rows[0] + round((1 - hidden_share) * (rows[-1] - rows[0] + 1))
+    image[hidden_from:][inside[hidden_from:]] = field.colours.net_rgb  # a grey no colour class claims
+    return (255 * image).astype(np.uint8), pose
+
+
+def test_a_ball_hidden_in_part_does_not_enter_the_world_model() -> None:
+    """Seen whole, the ball lands where it is; with 70 % hidden its size says 2.5x too far, the two
+    distances disagree, and the frame leaves the ball filter alone (nor is the ball forgotten)."""
+    field = load_field("robocup_2012_adult")
+    detector = build_detector(load_vision_config("tulip"), field.feature_sizes())
+    results = {}
+    for hidden in (0.0, 0.7):
+        pf = ParticleFilter(field, rng=np.random.default_rng(0))
+        pf.reset(RobotPose(), std_xy_m=0.01, std_yaw_rad=math.radians(0.5))
+        world = WorldModel(pf, 0, 1)
+        image, pose = _frame_with_ball(hidden)
+        observation = observe_frame(world, detector, image, pose, 1.0)
+        assert observation.detections.ball is not None
+        results[hidden] = (observation, world.ball())
+    whole, seen = results[0.0]
+    assert whole.ball_used and seen is not None
+    assert seen.position_m == pytest.approx([1.2, 0.0], abs=0.03)
+    hidden, unseen = results[0.7]
+    assert hidden.detections.ball is not None and hidden.detections.ball.distance_m > 1.5 * 1.2
+    assert not hidden.ball_used and unseen is None

@@ -182,3 +182,19 @@ def test_turning_around_the_ball_reaches_the_kick_pose_without_touching_it() -> 
             assert abs(wrap(robot.yaw_rad - heading)) <= p.kick_heading_tolerance_rad
     print(f"\nkicks with the ball within the tolerance: {exact}, within twice it: {rough}")
     assert exact > rough
+
+
+def test_the_robot_keeps_off_the_goals_and_on_the_carpet() -> None:
+    """Beside a ball at the goal line (in MuJoCo a side step here walked into the post and fell): no
+    step leaves the play area; a robot outside it may still walk back in."""
+    strategy = Strategy(PRIMITIVES)
+    limit_x, _ = strategy.parameters.play_area_half_m
+    robot = RobotPose(limit_x - 0.02, -1.4, math.radians(87))  # facing +y: a right step goes to +x
+    assert not strategy.stays_in_play(robot, BY_NAME["step_right"])
+    assert strategy.stays_in_play(robot, BY_NAME["step_left"])
+    decision = strategy.decide(Snapshot(robot, np.array([4.47, -1.19]), 0.0))
+    if decision.table in BY_NAME and BY_NAME[decision.table].translation_m > 0:
+        assert strategy.stays_in_play(robot, BY_NAME[decision.table]), decision
+    outside = RobotPose(limit_x + 0.3, 0.0, math.pi)
+    assert strategy.stays_in_play(outside, BY_NAME["step_forward"])  # back towards the field
+    assert not strategy.stays_in_play(outside, BY_NAME["step_backward"])

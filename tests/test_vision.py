@@ -376,6 +376,37 @@ def test_ball_distance_from_an_exact_silhouette(k1: float, k2: float) -> None:
         )
 
 
+@pytest.mark.parametrize(("k1", "k2"), [(0.0, 0.0), (-0.25, 0.08)])
+def test_a_ball_cut_by_the_image_border_from_its_outline(k1: float, k2: float) -> None:
+    """A sphere drawn exactly, with up to 70 % of its silhouette beyond the image border (the ball at
+    the feet with the head pitched down as far as it goes): the cone fitted to the outline gives the
+    direction within 0.3° and the distance within 2 %; the cut solid angle alone is off by far more."""
+    camera = CameraModel(_intrinsics(k1, k2))
+    pose = CameraPose(np.array([0.0, 0.0, 1.2]), np.eye(3))
+    radius, distance = 0.11, 0.6
+    cone = math.asin(radius / distance)
+    half_height = math.atan2(camera.height / 2, camera.fy)
+    for bearing_deg, elevation, side in [
+        (0.0, -half_height, "bottom, half cut"),
+        (0.0, -half_height - 0.4 * cone, "bottom, 70 % cut"),
+        (-5.0, half_height + 0.2 * cone, "top, 60 % cut"),
+    ]:
+        b = math.radians(bearing_deg)
+        direction = np.array(
+            [math.cos(elevation) * math.cos(b), math.cos(elevation) * math.sin(b), math.sin(elevation)]
+        )
+        labels = np.where(camera.ray_map @ direction > math.cos(cone), Colour.BALL, Colour.FIELD).astype(
+            np.uint8
+        )
+        ball = detect_ball(Runs.of_labels(labels), camera, pose, 2 * radius, 1)
+        assert ball is not None and ball.touches_border, side
+        angle_error = math.degrees(math.acos(min(1.0, float(ball.direction_in_camera @ direction))))
+        assert angle_error < 0.3, (side, angle_error)
+        assert ball.distance_m == pytest.approx(distance, rel=0.02), side
+        cut = 1.0 - ball.solid_angle_sr / (2 * math.pi * (1 - math.cos(cone)))
+        assert cut > 0.4, side  # the solid angle alone would put the ball 25 % or more too far
+
+
 # ----------------------------------------------------------------------------------------------
 # Segmentation and components
 

@@ -76,7 +76,8 @@ class BallDetection:
         distance_m: camera to ball centre from the apparent size, R / sin α [m].
         position_in_world_m: camera position + distance × direction, in W [m].
         position_on_ground_m: the direction met with the plane z = R (the ball on the floor), in W [m].
-        touches_border: the blob reaches the image border, so it may be cut and its size too small.
+        touches_border: the blob reaches the image border: direction and size then come from a cone
+            fitted to the outline off the border, not from the (cut) solid angle.
     """
 
     centroid_px: np.ndarray
@@ -251,18 +252,22 @@ def detect_ball(
     axis = np.sum(weighted_sum[span_rows, span_ends + 1] - weighted_sum[span_rows, span_starts], axis=0)
     direction = axis / np.linalg.norm(axis)
     cos_alpha = float(np.clip(1.0 - solid_angle / (2.0 * np.pi), -1.0, 1.0))
-    alpha = float(np.arccos(cos_alpha))
-    radius = ball_diameter_m / 2.0
-    distance = radius / np.sin(alpha)
-    bearing, elevation = bearing_elevation_rad(direction)
-    centre_u = float(np.sum(widths * (span_starts + span_ends) / 2.0) / pixel_count)
-    centre_v = float(np.sum(widths * span_rows) / pixel_count)
     touches = bool(
         span_rows[0] == 0
         or span_rows[-1] == camera.height - 1
         or span_starts.min() == 0
         or span_ends.max() == camera.width - 1
     )
+    if touches:  # the solid angle and its centroid are of the visible part only: fit the outline
+        fitted = _fit_silhouette_cone(camera, span_rows, span_starts, span_ends)
+        if fitted is not None:
+            direction, cos_alpha = fitted
+    alpha = float(np.arccos(cos_alpha))
+    radius = ball_diameter_m / 2.0
+    distance = radius / np.sin(alpha)
+    bearing, elevation = bearing_elevation_rad(direction)
+    centre_u = float(np.sum(widths * (span_starts + span_ends) / 2.0) / pixel_count)
+    centre_v = float(np.sum(widths * span_rows) / pixel_count)
     return BallDetection(
         centroid_px=np.array([centre_u, centre_v]),
         pixel_count=pixel_count,
@@ -276,6 +281,30 @@ def detect_ball(
         position_on_ground_m=pose.intersect_plane(direction, radius),
         touches_border=touches,
     )
+
+
+SILHOUETTE_MIN_POINTS = 12
+"""Outline points (span ends off the image border) a cut ball needs for the cone fit."""
+
+
+def _fit_silhouette_cone(
+    camera: CameraModel, rows: np.ndarray, starts: np.ndarray, ends: np.ndarray
+) -> tuple[np.ndarray, float] | None:
+    """Axis (unit, in C) and cos of the half-angle of the cone of rays that grazes a sphere, fitted to
+    the outline of a blob the image border cuts: the pixel edges left of each span's start and right
+    of its end, where those are not the image border. Every grazing ray r satisfies r · c = cos α, so
+    x = c / cos α solves r · x = 1 (linear least squares). None when too few points or no cone fits."""
+    left, right = starts > 0, ends < camera.width - 1
+    u = np.concatenate([starts[left] - 0.5, ends[right] + 0.5])
+    v = np.concatenate([rows[left], rows[right]]).astype(float)
+    if len(u) < SILHOUETTE_MIN_POINTS:
+        return None
+    rays = camera.pixels_to_rays(np.column_stack([u, v]))
+    x, *_ = np.linalg.lstsq(rays, np.ones(len(rays)), rcond=None)
+    norm = float(np.linalg.norm(x))
+    if not norm > 1.0:  # cos α = 1 / |x| must lie in (0, 1)
+        return None
+    return x / norm, 1.0 / norm
 
 
 def detect_goal_posts(
