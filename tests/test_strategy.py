@@ -198,3 +198,43 @@ def test_the_robot_keeps_off_the_goals_and_on_the_carpet() -> None:
     outside = RobotPose(limit_x + 0.3, 0.0, math.pi)
     assert strategy.stays_in_play(outside, BY_NAME["step_forward"])  # back towards the field
     assert not strategy.stays_in_play(outside, BY_NAME["step_backward"])
+
+
+def _shortest_way_by_graph(start: np.ndarray, end: np.ndarray, centre: np.ndarray, radius: float) -> float:
+    """Oracle: Dijkstra over start, end and 2000 points on a circle just outside the disc, joined where the
+    straight segment keeps out of the disc (a visibility graph; its shortest path tends to the true one)."""
+    from runtime.strategy import _segment_distance
+
+    angles = np.linspace(0.0, 2 * math.pi, 2000, endpoint=False)
+    ring = centre + radius * 1.0005 * np.column_stack([np.cos(angles), np.sin(angles)])
+    nodes = [start, end, *ring]
+    n = len(nodes)
+    best = np.full(n, math.inf)
+    best[0] = 0.0
+    done = np.zeros(n, bool)
+    for _ in range(n):
+        k = int(np.argmin(np.where(done, math.inf, best)))
+        if k == 1 or not math.isfinite(best[k]):
+            break
+        done[k] = True
+        for j in [1] + list(range(max(2, k - 1), min(n, k + 2))) + [2, n - 1] if k >= 2 else range(n):
+            if done[j] or j == k:
+                continue
+            if _segment_distance(centre, nodes[k], nodes[j]) >= radius:
+                best[j] = min(best[j], best[k] + float(np.linalg.norm(nodes[j] - nodes[k])))
+    return float(best[1])
+
+
+def test_the_way_around_the_ball_is_the_shortest_way_around_the_disc() -> None:
+    """`_way_around` (tangent, arc, tangent) against a visibility-graph shortest path, for random ends
+    outside the disc on both sides, and straight when the segment misses it."""
+    from runtime.strategy import _way_around
+
+    rng = np.random.default_rng(5)
+    centre, radius = np.array([0.15, 0.0]), 0.3
+    for _ in range(25):
+        a, b = rng.uniform(0, 2 * math.pi, 2)
+        start = centre + rng.uniform(0.35, 1.5) * np.array([math.cos(a), math.sin(a)])
+        end = centre + rng.uniform(0.35, 1.5) * np.array([math.cos(b), math.sin(b)])
+        expected = _shortest_way_by_graph(start, end, centre, radius)
+        assert _way_around(start, end, centre, radius) == pytest.approx(expected, rel=2e-3, abs=1e-3)
