@@ -346,13 +346,24 @@ def build_parser() -> argparse.ArgumentParser:
         help="soccer episodes in MuJoCo from random starts: vision, localization and strategy pick the tables",
     )
     episodes.add_argument(
-        "--tables", type=Path, default=Path("build/tables"), help="folder of exported (and retimed) tables"
+        "--tables",
+        type=Path,
+        default=Path("build/tables"),
+        help="folder of exported (and retimed) tables (default: build/tables)",
     )
-    episodes.add_argument("--count", type=int, default=10, help="episodes (random starts)")
-    episodes.add_argument("--seed", type=int, default=1, help="seed of the starts and the noise")
-    episodes.add_argument("--time-limit", type=float, default=900.0, help="simulated time per episode [s]")
-    episodes.add_argument("--role", choices=["attacker", "defender"], default="attacker")
-    episodes.add_argument("--jobs", type=int, default=2, help="episodes run in parallel (worker processes)")
+    episodes.add_argument(
+        "--count", type=int, default=10, help="episodes, each from its own random start (default: 10)"
+    )
+    episodes.add_argument("--seed", type=int, default=1, help="seed of the starts and the noise (default: 1)")
+    episodes.add_argument(
+        "--time-limit", type=float, default=900.0, help="simulated time per episode [s] (default: 900)"
+    )
+    episodes.add_argument(
+        "--role", choices=["attacker", "defender"], default="attacker", help="strategy (default: attacker)"
+    )
+    episodes.add_argument(
+        "--jobs", type=int, default=2, help="episodes run in parallel (worker processes; default: 2)"
+    )
     episodes.add_argument(
         "--record", type=Path, metavar="OUT.rrd", help="rerun recording of the first episode"
     )
