@@ -90,13 +90,12 @@ def record_episode(episode: SimulatedEpisode, result: EpisodeResult, out: Path) 
             rr.Points2D(found.line_points.pixels_px, radii=1.5, colors=(255, 0, 255)),
         )
         rec.log("field/particles", rr.Points2D(frame.particles[:, :2], radii=0.02, colors=PARTICLE_RGB))
-    ends = [frame.observation.time_s for frame in episode.frames[1:]] + [result.time_s]
-    for step, after_s in zip(result.steps, ends, strict=False):
+    for step in result.steps:
         rec.set_time("time", duration=step.time_s)
         decision = step.decision
         what = decision.table or f"head to yaw {np.degrees(decision.head_yaw_rad):+.0f}°"
         rec.log("strategy/decisions", rr.TextLog(f"{decision.state.value}: {what} ({decision.reason})"))
-        rec.set_time("time", duration=after_s)
+        rec.set_time("time", duration=step.ended_s)
         origin, vector = _arrow(step.robot_truth)
         rec.log("field/robot/truth", rr.Arrows2D(origins=[origin], vectors=[vector], colors=TRUTH_RGB))
         origin, vector = _arrow(step.robot_estimate)
@@ -105,11 +104,7 @@ def record_episode(episode: SimulatedEpisode, result: EpisodeResult, out: Path) 
             "field/ball/truth",
             rr.Points2D([step.ball_truth_m], radii=episode.referee.ball_radius_m, colors=BALL_RGB),
         )
-        truth, estimate = step.robot_truth, step.robot_estimate
-        rec.log(
-            "plots/pose_error_m",
-            rr.Scalars(float(np.hypot(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m))),
-        )
+        rec.log("plots/pose_error_m", rr.Scalars(step.position_error_m))
         if step.ball_estimate_m is not None:
             rec.log(
                 "field/ball/estimate", rr.Points2D([step.ball_estimate_m], radii=0.04, colors=(255, 255, 255))

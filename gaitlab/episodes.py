@@ -179,7 +179,6 @@ def run_episode(spec: EpisodeSpec) -> EpisodeSummary:
 
         record_episode(episode, result, Path(spec.record))
     truth, ball = episode.truth()
-    estimate = episode.world_model.robot_pose
     return EpisodeSummary(
         spec.index,
         spec.robot_xy_yaw,
@@ -192,22 +191,12 @@ def run_episode(spec: EpisodeSpec) -> EpisodeSummary:
         len(result.steps),
         (truth.x_m, truth.y_m, truth.yaw_rad),
         (float(ball[0]), float(ball[1])),
-        math.hypot(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m),
+        result.steps[-1].position_error_m,
         spec.record,
         list(episode.ball_detections),
         [
-            (
-                ended_s,
-                step.decision.table or "",
-                math.hypot(
-                    step.robot_estimate.x_m - step.robot_truth.x_m,
-                    step.robot_estimate.y_m - step.robot_truth.y_m,
-                ),
-                abs(math.remainder(step.robot_estimate.yaw_rad - step.robot_truth.yaw_rad, math.tau)),
-            )
-            for step, ended_s in zip(
-                result.steps, [later.time_s for later in result.steps[1:]] + [result.time_s], strict=True
-            )
+            (step.ended_s, step.decision.table or "", step.position_error_m, step.heading_error_rad)
+            for step in result.steps
         ],
         dict(episode.wall_s),
     )

@@ -105,17 +105,30 @@ class EpisodeStep:
 
     Attributes:
         time_s: when the decision was taken [s].
+        ended_s: when it had been carried out (and the robot had looked) [s].
         decision: the strategy's choice.
         robot_truth, robot_estimate: the true and the estimated pose after it, in F.
         ball_truth_m, ball_estimate_m: the ball (x, y) in F after it (estimate None if never seen).
     """
 
     time_s: float
+    ended_s: float
     decision: Decision
     robot_truth: RobotPose
     robot_estimate: RobotPose
     ball_truth_m: np.ndarray
     ball_estimate_m: np.ndarray | None
+
+    @property
+    def position_error_m(self) -> float:
+        """Distance between the estimated and the true position of R [m]."""
+        estimate, truth = self.robot_estimate, self.robot_truth
+        return math.hypot(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m)
+
+    @property
+    def heading_error_rad(self) -> float:
+        """|Estimated − true heading|, wrapped to [0, π] [rad]."""
+        return abs(math.remainder(self.robot_estimate.yaw_rad - self.robot_truth.yaw_rad, math.tau))
 
 
 @dataclass
@@ -156,10 +169,7 @@ class Episode:
             primitives,
             role,
             StrategyParameters(
-                goal_m=(
-                    half + field_description.goals.depth_m / 2,
-                    0.0,
-                ),  # aim into the goal, not at its line
+                goal_m=(half + field_description.goals.depth_m / 2, 0.0),  # into the goal, not its line
                 own_goal_m=(-half, 0.0),
                 ball_radius_m=self.referee.ball_radius_m,
                 play_area_half_m=(
@@ -255,6 +265,7 @@ class Episode:
         self.steps.append(
             EpisodeStep(
                 started_s,
+                self.time_s,
                 decision,
                 robot,
                 self.world_model.robot_pose,

@@ -28,6 +28,24 @@ IN_VIEW_RANGE_M = 4.0
 """Up to this range the detector finds a ball in view reliably (tests/test_vision.py) [m]."""
 
 
+def robot_frame_of_soles(positions_m: np.ndarray, rotations: np.ndarray) -> tuple[np.ndarray, float]:
+    """R from the left and right sole frames, both in one world frame (positions (2, 3) [m], rotations
+    (2, 3, 3) sole → world): its origin, the midpoint of the soles [m], and its heading, that of their
+    summed x axes [rad]."""
+    heading = rotations[0][:, 0] + rotations[1][:, 0]
+    return 0.5 * (positions_m[0] + positions_m[1]), math.atan2(heading[1], heading[0])
+
+
+def express_in_robot(pose_in_world: CameraPose, origin_m: np.ndarray, yaw_rad: float) -> CameraPose:
+    """A camera pose in the world expressed in R, R at `origin_m` with heading `yaw_rad` in that world."""
+    c, s = math.cos(yaw_rad), math.sin(yaw_rad)
+    world_to_robot = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+    return CameraPose(
+        world_to_robot @ (pose_in_world.position_m - origin_m),
+        world_to_robot @ pose_in_world.rotation_camera_to_world,
+    )
+
+
 def camera_pose_in_robot(
     robot: Robot, q_robot_rad: np.ndarray, quat_torso_to_world_wxyz: np.ndarray, frame: str
 ) -> CameraPose:
@@ -39,16 +57,14 @@ def camera_pose_in_robot(
     pin.framesForwardKinematics(model, data, robot.to_pinocchio(q_robot_rad))
     w, x, y, z = (float(c) for c in quat_torso_to_world_wxyz)
     torso_to_world = pin.SE3(pin.Quaternion(w, x, y, z).normalized().matrix(), np.zeros(3))
-    left, right = (
+    soles = [
         torso_to_world * data.oMf[model.getFrameId(robot.sole_frame(side))] for side in ("left", "right")
+    ]
+    origin, yaw = robot_frame_of_soles(
+        np.array([sole.translation for sole in soles]), np.array([sole.rotation for sole in soles])
     )
-    origin = 0.5 * (left.translation + right.translation)
-    heading = left.rotation[:, 0] + right.rotation[:, 0]
-    yaw = math.atan2(heading[1], heading[0])
-    c, s = math.cos(yaw), math.sin(yaw)
-    world_to_robot = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
     camera = torso_to_world * data.oMf[model.getFrameId(frame)]
-    return CameraPose(world_to_robot @ (camera.translation - origin), world_to_robot @ camera.rotation)
+    return express_in_robot(CameraPose(camera.translation, camera.rotation), origin, yaw)
 
 
 @dataclass(frozen=True)

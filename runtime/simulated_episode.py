@@ -31,7 +31,7 @@ from runtime.backends.mujoco_sim import MujocoSim
 from runtime.episode import STATIC_BALL, Episode, Outcome
 from runtime.field import FieldDescription, RobotPose, build_field_scene, place_robot
 from runtime.localization import LocalizationParameters, ParticleFilter
-from runtime.perception import Observation, camera_pose_in_robot, observe_frame
+from runtime.perception import Observation, camera_pose_in_robot, observe_frame, robot_frame_of_soles
 from runtime.player import Player
 from runtime.robot.model import Robot
 from runtime.strategy import Decision, Primitive, to_robot
@@ -138,11 +138,10 @@ class SimulatedEpisode(Episode):
 
     def truth(self) -> tuple[RobotPose, np.ndarray]:
         data = self.sim.data
-        middle = 0.5 * (data.site_xpos[self._soles[0]] + data.site_xpos[self._soles[1]])
-        heading = sum(data.site_xmat[i].reshape(3, 3)[:, 0] for i in self._soles)
-        return RobotPose(
-            float(middle[0]), float(middle[1]), math.atan2(heading[1], heading[0])
-        ), self.ball_xy_m()
+        origin, yaw = robot_frame_of_soles(
+            data.site_xpos[self._soles], data.site_xmat[self._soles].reshape(2, 3, 3)
+        )
+        return RobotPose(float(origin[0]), float(origin[1]), yaw), self.ball_xy_m()
 
     # -- acting ---------------------------------------------------------------------------------
 

@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from enum import Enum
 from typing import Any, Literal
 
@@ -255,7 +255,6 @@ class _Memory:
     near_target_m: np.ndarray | None = None
     """The target (x, y) in F last approached with short steps (see `near_hysteresis_m`)."""
     foot: Foot | None = None
-    history: list[State] = field(default_factory=list)
 
 
 class Strategy:
@@ -308,7 +307,6 @@ class Strategy:
             yaw, pitch = self.look_at(replace(snapshot, ball_m=ball), decision.table)
             decision = replace(decision, head_yaw_rad=yaw, head_pitch_rad=pitch)
         self.memory.state = decision.state
-        self.memory.history.append(decision.state)
         return decision
 
     def notify_kicked(self) -> None:
@@ -507,16 +505,17 @@ class Strategy:
     ) -> tuple[str | None, str]:
         """The primitive that brings `robot` towards `target` (position, then heading), or None when there.
 
-        Far (> `near_m`, with hysteresis): turn until the target is within `face_tolerance_rad`, then the longest forward
-        walk that does not overshoot. Near: first the heading (turns), then the translation primitive
-        (forward, backward, side, diagonal) that leaves the smallest position error, if it reduces it,
+        Far (> `near_m`, with hysteresis): turn until the target is within `face_tolerance_rad`, then the
+        longest forward walk that does not overshoot. Near: first the heading (turns), then the
+        translation primitive (forward, backward, side, diagonal) that leaves the smallest position
+        error, if it reduces it,
         among those that do not walk the feet into the ball at `ball_m` (in F); when only such steps
         would help, a step that does not (backward first) makes room. With `heading` False the target's
         heading is not turned to (a way point)."""
         p = self.parameters
-        error = to_robot(robot, np.array([target.x_m, target.y_m]))
-        distance = float(np.linalg.norm(error))
         target_xy = np.array([target.x_m, target.y_m])
+        error = to_robot(robot, target_xy)
+        distance = float(np.linalg.norm(error))
         kept = self.memory.near_target_m
         same_target = kept is not None and float(np.linalg.norm(kept - target_xy)) < p.near_hysteresis_m
         far_m = p.near_m + (p.near_hysteresis_m if same_target else 0.0)

@@ -31,6 +31,7 @@ from runtime.localization import (
     post_observations,
     wrap_angle,
 )
+from runtime.strategy import compose
 from runtime.vision import CameraPose, build_detector, load_vision_config
 from tests.rendering import run_renderer
 
@@ -109,11 +110,6 @@ def gait_displacements() -> dict[str, tuple[float, float, float, float]]:
         d = samples.net_displacement
         result[name] = (d.dx_m, d.dy_m, d.dyaw_rad, float(samples.time_s[-1]))
     return result
-
-
-def compose(pose: RobotPose, dx: float, dy: float, dyaw: float) -> RobotPose:
-    c, s = math.cos(pose.yaw_rad), math.sin(pose.yaw_rad)
-    return RobotPose(pose.x_m + c * dx - s * dy, pose.y_m + s * dx + c * dy, pose.yaw_rad + dyaw)
 
 
 def walk_plan() -> list[tuple[float, tuple[float, float, float], RobotPose]]:

@@ -11,7 +11,7 @@ import pytest
 from runtime.backends.mujoco_sim import MujocoSim
 from runtime.field import RobotPose, build_field_scene, load_field, place_robot
 from runtime.localization import ParticleFilter
-from runtime.perception import camera_pose_in_robot, observe_frame
+from runtime.perception import camera_pose_in_robot, express_in_robot, observe_frame, robot_frame_of_soles
 from runtime.player import Player
 from runtime.robot.model import Robot
 from runtime.table import read_table
@@ -24,16 +24,10 @@ POSE = RobotPose(1.5, -0.7, math.radians(130))
 
 def _truth_in_robot(sim: MujocoSim, robot: Robot) -> CameraPose:
     """MuJoCo's camera site, expressed in R of the true soles (midpoint, mean heading)."""
-    data = sim.data
     soles = [sim.model.site(robot.sole_frame(side)).id for side in ("left", "right")]
-    middle = 0.5 * (data.site_xpos[soles[0]] + data.site_xpos[soles[1]])
-    heading = sum(data.site_xmat[i].reshape(3, 3)[:, 0] for i in soles)
-    c, s = heading[0] / np.hypot(*heading[:2]), heading[1] / np.hypot(*heading[:2])
-    world_to_robot = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
-    camera = camera_pose_from_mujoco(sim.model, data, CAMERA)
-    return CameraPose(
-        world_to_robot @ (camera.position_m - middle), world_to_robot @ camera.rotation_camera_to_world
-    )
+    data = sim.data
+    origin, yaw = robot_frame_of_soles(data.site_xpos[soles], data.site_xmat[soles].reshape(2, 3, 3))
+    return express_in_robot(camera_pose_from_mujoco(sim.model, data, CAMERA), origin, yaw)
 
 
 def _sim(robot: Robot) -> MujocoSim:
