@@ -2,22 +2,47 @@
 
 An `Executor` runs a picklable function over a list of tasks and yields each result, with its task's
 index, as soon as it is done. `LocalExecutor` runs in this process (jobs ≤ 1) or on a pool of worker
-processes; another engine (a cluster) can stand behind the same interface without touching the
-callers. `run_all` collects the results in task order and reports progress as they arrive.
+processes; `gaitlab.distributed.RayExecutor` runs on a Ray cluster behind the same interface.
+`run_all` collects the results in task order and reports progress as they arrive.
+
+Tasks are small descriptions (file contents and parameters), never models: a worker on another
+machine rebuilds what it needs. An exception raised by the function is the task's own failure and
+propagates; a worker that dies (killed, out of memory) is not the task's fault: the tasks it was
+running are retried up to `retries` times, and those that still find no worker raise `WorkerLostError`
+once every other task is done.
 """
 
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from multiprocessing import get_context
 from typing import Literal, Protocol, TypeVar
+
+from gaitlab.errors import GaitlabError
 
 Task = TypeVar("Task")
 Result = TypeVar("Result")
 
 StartMethod = Literal["fork", "spawn"]
+DEFAULT_RETRIES = 2
+"""How often a task whose worker died is tried again."""
+
+
+class WorkerLostError(GaitlabError):
+    """Tasks whose worker died on every one of their attempts; `indices` are their task indices."""
+
+    def __init__(self, indices: Sequence[int], attempts: int, detail: str):
+        self.indices = tuple(indices)
+        self.attempts = attempts
+        self.detail = detail
+        super().__init__(f"{len(self.indices)} task(s) lost: their worker died {attempts} time(s) ({detail})")
+
+    def __reduce__(self) -> tuple[type[WorkerLostError], tuple[tuple[int, ...], int, str]]:
+        return (type(self), (self.indices, self.attempts, self.detail))
 
 
 class Executor(Protocol):
@@ -33,11 +58,14 @@ class LocalExecutor:
     """This machine: in this process for `jobs` ≤ 1, else `jobs` worker processes.
 
     `start_method` "spawn" gives each worker a fresh interpreter: needed where a library fixes its
-    state at import (MuJoCo's rendering backend); "fork" starts faster.
+    state at import (MuJoCo's rendering backend); "fork" starts faster. At most `jobs` tasks are
+    handed out at a time, so when a worker dies (the pool breaks) the tasks then running are known:
+    each is charged an attempt and handed to a new pool.
     """
 
     jobs: int = 1
     start_method: StartMethod = "fork"
+    retries: int = DEFAULT_RETRIES
 
     def map_unordered(
         self, function: Callable[[Task], Result], tasks: Sequence[Task]
@@ -47,10 +75,34 @@ class LocalExecutor:
                 yield index, function(task)
             return
         workers = min(self.jobs, len(tasks))
-        with ProcessPoolExecutor(max_workers=workers, mp_context=get_context(self.start_method)) as pool:
-            futures = {pool.submit(function, task): index for index, task in enumerate(tasks)}
-            for future in as_completed(futures):
-                yield futures[future], future.result()
+        todo = deque(range(len(tasks)))
+        attempts = [0] * len(tasks)
+        lost: list[int] = []
+
+        def charge(index: int) -> None:
+            attempts[index] += 1
+            (todo if attempts[index] <= self.retries else lost).append(index)
+
+        while todo:
+            with ProcessPoolExecutor(max_workers=workers, mp_context=get_context(self.start_method)) as pool:
+                running: dict[Future[Result], int] = {}
+                broken = False
+                while (todo or running) and not broken:
+                    while todo and len(running) < workers:
+                        index = todo.popleft()
+                        running[pool.submit(function, tasks[index])] = index
+                    finished, _ = wait(running, return_when=FIRST_COMPLETED)
+                    for future in finished:
+                        index = running.pop(future)
+                        if isinstance(future.exception(), BrokenProcessPool):
+                            broken = True  # a worker died: every task then running is charged
+                            charge(index)
+                        else:
+                            yield index, future.result()
+                for index in running.values():
+                    charge(index)
+        if lost:
+            raise WorkerLostError(sorted(lost), self.retries + 1, "a local worker process died")
 
 
 Progress = Callable[[int, int, Result], None]

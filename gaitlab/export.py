@@ -10,7 +10,6 @@ from __future__ import annotations
 import csv
 import io
 import json
-import sys
 import time
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -22,7 +21,7 @@ from gaitlab import __version__
 from gaitlab.analysis import GaitAnalysis, analyser_for
 from gaitlab.checks.registry import run_checks
 from gaitlab.checks.result import GaitReport
-from gaitlab.executor import Executor, LocalExecutor, Progress, run_all
+from gaitlab.executor import Executor, LocalExecutor, Progress
 from gaitlab.files import write_atomically
 from gaitlab.phases.load import load_gait
 from gaitlab.phases.trajectory import phase_start_times_s
@@ -121,21 +120,64 @@ class ExportResult:
     seconds: float
 
 
+@dataclass(frozen=True)
+class ExportTask:
+    """One gait as shipped to a worker, which may be on another machine: where the phase file was
+    found (it names the gait in reports and errors), its contents, and the options."""
+
+    source: Path
+    text: bytes
+    formats: tuple[str, ...]
+    required_margin_m: float | None
+
+
+@dataclass(frozen=True)
+class Encoded:
+    """What a worker sends back: the checks and every output file's name and contents."""
+
+    source: Path
+    files: tuple[tuple[str, bytes], ...]
+    report: GaitReport
+    seconds: float
+
+
+def read_source(source: Path) -> bytes:
+    """The contents of a phase file (InputError when it cannot be read)."""
+    try:
+        return Path(source).read_bytes()
+    except OSError as error:
+        raise InputError.single(source, f"cannot read file: {error.strerror}") from None
+
+
+def encode_one(task: ExportTask) -> Encoded:
+    """Analyse and check one gait and encode its tables; nothing is written."""
+    started = time.perf_counter()
+    gait = load_gait(task.source, task.text)
+    analysis = analyser_for(gait).analyse(gait)
+    report = run_checks(analysis, task.required_margin_m)
+    table = build_table(analysis, report)
+    files = tuple(
+        (f"{gait.name}{SUFFIX}", encode_table(table))
+        if kind == "npz"
+        else (f"{gait.name}.table.csv", encode_csv(table))
+        for kind in task.formats
+    )
+    return Encoded(task.source, files, report, time.perf_counter() - started)
+
+
+def _written(encoded: Encoded, out_dir: Path) -> ExportResult:
+    outputs = []
+    for name, data in encoded.files:
+        write_atomically(out_dir / name, data)
+        outputs.append(out_dir / name)
+    return ExportResult(encoded.source, tuple(outputs), encoded.report, encoded.seconds)
+
+
 def export_one(
     source: Path, out_dir: Path, formats: tuple[str, ...], required_margin_m: float | None
 ) -> ExportResult:
     """Analyse, check and write one gait. Tables are written even when a check fails (the metadata says so)."""
-    started = time.perf_counter()
-    gait = load_gait(source)
-    analysis = analyser_for(gait).analyse(gait)
-    report = run_checks(analysis, required_margin_m)
-    table = build_table(analysis, report)
-    outputs = []
-    for kind in formats:
-        path = out_dir / (f"{gait.name}{SUFFIX}" if kind == "npz" else f"{gait.name}.table.csv")
-        write_atomically(path, encode_table(table) if kind == "npz" else encode_csv(table))
-        outputs.append(path)
-    return ExportResult(source, tuple(outputs), report, time.perf_counter() - started)
+    return _written(encode_one(ExportTask(source, read_source(source), formats, required_margin_m)), out_dir)
 
 
 def gait_files(paths: Iterable[Path]) -> list[Path]:
@@ -153,9 +195,9 @@ def gait_files(paths: Iterable[Path]) -> list[Path]:
     return found
 
 
-def _job(arguments: tuple[Path, Path, tuple[str, ...], float | None]) -> ExportResult | InputError:
+def _job(task: ExportTask) -> Encoded | InputError:
     try:
-        return export_one(*arguments)
+        return encode_one(task)
     except InputError as error:
         return error
 
@@ -171,18 +213,20 @@ def export_all(
 ) -> list[ExportResult | InputError]:
     """Export every source; results in source order. Bad input is returned per file, not raised.
 
-    Runs on `executor` (default: `jobs` local worker processes)."""
-    work = [(source, out_dir, formats, required_margin_m) for source in sources]
-    return run_all(executor or LocalExecutor(jobs), _job, work, progress)
+    Runs on `executor` (default: `jobs` local worker processes); the workers get the files' contents
+    and send the tables back, which are written here as they arrive."""
+    tasks = [ExportTask(source, read_source(source), formats, required_margin_m) for source in sources]
+    results: dict[int, ExportResult | InputError] = {}
+    for index, outcome in (executor or LocalExecutor(jobs)).map_unordered(_job, tasks):
+        results[index] = outcome if isinstance(outcome, InputError) else _written(outcome, out_dir)
+        if progress is not None:
+            progress(len(results), len(tasks), results[index])
+    return [results[index] for index in range(len(tasks))]
 
 
-def print_progress(done: int, total: int, result: ExportResult | InputError) -> None:
-    """A one-line progress bar per finished gait on stderr."""
-    width = 24
-    filled = round(width * done / total)
+def progress_label(result: ExportResult | InputError) -> str:
+    """What the progress line says of one finished gait."""
     if isinstance(result, InputError):
-        label = f"{result.problems[0].file.name}: bad input"
-    else:
-        verdict = "ok" if result.report.passed else "CHECK FAILED"
-        label = f"{result.report.gait} {verdict} ({result.seconds:.2f} s)"
-    print(f"[{'#' * filled}{'.' * (width - filled)}] {done}/{total} {label}", file=sys.stderr)
+        return f"{result.problems[0].file.name}: bad input"
+    verdict = "ok" if result.report.passed else "CHECK FAILED"
+    return f"{result.report.gait} {verdict} ({result.seconds:.2f} s)"

@@ -129,11 +129,12 @@ def _code_point(character: object) -> int:
     return character if isinstance(character, int) else ord(str(character))
 
 
-def load_yaml(path: Path | str) -> YamlDocument:
-    """Read a YAML file strictly. Raises `InputError` naming file, line and column."""
+def load_yaml(path: Path | str, raw: bytes | None = None) -> YamlDocument:
+    """Read a YAML file strictly (its bytes `raw` when given: shipped to a worker that has no such
+    file). Raises `InputError` naming file, line and column."""
     path = Path(path)
     try:
-        raw = path.read_bytes()
+        raw = path.read_bytes() if raw is None else raw
     except OSError as error:
         raise InputError.single(path, f"cannot read file: {error.strerror}") from None
     if len(raw) > MAX_FILE_BYTES:

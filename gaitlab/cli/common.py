@@ -8,18 +8,23 @@ from pathlib import Path
 from typing import TYPE_CHECKING, TypeAlias
 
 from gaitlab.cli.exit_codes import EXIT_BAD_INPUT, EXIT_CHECK_FAILED, EXIT_OK
+from gaitlab.errors import UsageError
 
 if TYPE_CHECKING:
     from gaitlab.checks.result import GaitReport
+    from gaitlab.executor import Executor, Progress, StartMethod
+    from gaitlab.export import ExportResult
+    from runtime.errors import InputError
 
 Subcommands: TypeAlias = "argparse._SubParsersAction[argparse.ArgumentParser]"
 """The type of the `commands` object each module's `register` adds its parser to."""
 
 
 def add_batch_arguments(parser: argparse.ArgumentParser) -> None:
-    """PATH..., --jobs, --required-margin and --progress: what check and export share."""
+    """PATH..., --jobs, --executor, --address, --required-margin and --progress: what check and export share."""
     parser.add_argument("paths", nargs="+", type=Path, metavar="PATH", help="phase files or folders of them")
     add_jobs_argument(parser, "gaits analysed in parallel (worker processes)", 1)
+    add_executor_arguments(parser)
     parser.add_argument(
         "--required-margin", type=float, help="static margin every gait must keep [m] (overrides files)"
     )
@@ -35,18 +40,59 @@ def add_jobs_argument(parser: argparse.ArgumentParser, help_text: str, default: 
     parser.add_argument("--jobs", type=int, default=default, help=f"{help_text} (default: {default})")
 
 
+def add_executor_arguments(parser: argparse.ArgumentParser) -> None:
+    """--executor local|ray and --address: where a fan-out command runs its tasks (docs/distributed.md)."""
+    parser.add_argument(
+        "--executor",
+        choices=["local", "ray"],
+        default="local",
+        help="local: --jobs worker processes here (default); ray: every CPU of a Ray cluster",
+    )
+    parser.add_argument(
+        "--address",
+        help="with --executor ray: auto (the cluster `ray start` runs here, or $RAY_ADDRESS; the default), "
+        "HOST:PORT of a head node, or local (a private instance with --jobs CPUs)",
+    )
+
+
+def executor_from(args: argparse.Namespace, start_method: StartMethod = "fork") -> Executor:
+    """The executor `--executor`, `--address` and `--jobs` ask for."""
+    from gaitlab.executor import LocalExecutor
+
+    if args.executor == "local":
+        if args.address is not None:
+            raise UsageError("--address: only with --executor ray")
+        return LocalExecutor(args.jobs, start_method)
+    from gaitlab.distributed import AUTO, LOCAL, RayExecutor
+
+    return RayExecutor(args.address or AUTO, args.jobs if args.address == LOCAL else None)
+
+
 def export_or_check(
     args: argparse.Namespace, formats: tuple[str, ...], out_dir: Path
 ) -> tuple[list[GaitReport], int]:
     """Analyse and check every gait (and write `formats` to `out_dir`): the reports and the exit code."""
-    from gaitlab.export import ExportResult, export_all, gait_files, print_progress
+    from gaitlab.export import ExportResult, export_all, gait_files
 
     sources = gait_files(args.paths)
-    progress = print_progress if args.progress else None
-    results = export_all(sources, out_dir, formats, args.jobs, args.required_margin, progress)
+    executor = executor_from(args)
+    results = export_all(
+        sources, out_dir, formats, args.jobs, args.required_margin, export_progress(args.progress), executor
+    )
     bad = [r for r in results if not isinstance(r, ExportResult)]
     for error in bad:
         print(f"gaitlab: error: {error}", file=sys.stderr)
     reports = [r.report for r in results if isinstance(r, ExportResult)]
     code = EXIT_BAD_INPUT if bad else EXIT_OK if all(r.passed for r in reports) else EXIT_CHECK_FAILED
     return reports, code
+
+
+def export_progress(enabled: bool) -> Progress[ExportResult | InputError] | None:
+    """The progress line of an export or check batch (None when `enabled` is false)."""
+    if not enabled:
+        return None
+    from gaitlab.cli.progress import ProgressBar
+    from gaitlab.export import progress_label
+
+    bar = ProgressBar()
+    return lambda done, total, result: bar.show(done, total, progress_label(result))

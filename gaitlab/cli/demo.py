@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from gaitlab.cli.common import Subcommands
+from gaitlab.cli.common import Subcommands, export_progress
 from gaitlab.cli.exit_codes import EXIT_CHECK_FAILED, EXIT_OK
 from gaitlab.errors import UsageError
 
@@ -26,7 +26,7 @@ def register(commands: Subcommands) -> None:
 def run(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from gaitlab.export import ExportResult, export_all, gait_files, print_progress
+    from gaitlab.export import ExportResult, export_all, gait_files
     from gaitlab.present.report.build import build_report
     from gaitlab.robot_info import format_robot_info
     from runtime import resources
@@ -49,7 +49,7 @@ def run(args: argparse.Namespace) -> int:
         f"{standing.foot_force_N['right']:.0f} N, MuJoCo warnings: {standing.warnings or 'none'}"
     )
     print(f"\n[2/5] checking and exporting the shipped gaits to {TABLES}/")
-    results = export_all(gait_files([gaits]), TABLES, ("npz",), jobs=2, progress=print_progress)
+    results = export_all(gait_files([gaits]), TABLES, ("npz",), jobs=2, progress=export_progress(True))
     failed = [r for r in results if not isinstance(r, ExportResult) or not r.report.passed]
     print("\n[3/5] playing the exported walk in MuJoCo (PD + gravity compensation)")
     tables = load_sequence([TABLES / "walk_forward.table.npz"], robot, robot.control_period_s)

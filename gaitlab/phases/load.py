@@ -246,15 +246,19 @@ def _trajectory_problems(gait: Gait, robot: Robot, document: YamlDocument) -> li
     return problems
 
 
-def load_gait(path: Path | str) -> Gait:
-    """Read, compose, resolve and check a phase file. Raises `InputError` with located problems."""
+def load_gait(path: Path | str, text: bytes | None = None) -> Gait:
+    """Read, compose, resolve and check a phase file (or its contents `text`, named `path`). Raises
+    `InputError` with located problems."""
     path = Path(path)
-    document = load_yaml(path)
-    return gait_from_spec(validate(PhaseFile, document), document)
+    document = load_yaml(path, text)
+    return gait_from_spec(validate(PhaseFile, document), document, text=text)
 
 
-def gait_from_spec(spec: PhaseFile, document: YamlDocument, check: bool = True) -> Gait:
-    """Compose, resolve and (with `check`) refuse what cannot walk; `document` locates problems."""
+def gait_from_spec(
+    spec: PhaseFile, document: YamlDocument, check: bool = True, text: bytes | None = None
+) -> Gait:
+    """Compose, resolve and (with `check`) refuse what cannot walk; `document` locates problems and
+    `text` (default: the file at its path) is what the gait's source hash is of."""
     path = document.path
     if spec.walk is not None and spec.kick is not None:
         raise InputError([document.problem(("kick",), "a file composes a walk or a kick, not both")])
@@ -303,7 +307,7 @@ def gait_from_spec(spec: PhaseFile, document: YamlDocument, check: bool = True) 
             else spec.required_static_margin_m
         ),
         ik_gains=spec.ik_gains or IkGains(),
-        source_sha256=hashlib.sha256(path.read_bytes()).hexdigest(),
+        source_sha256=hashlib.sha256(path.read_bytes() if text is None else text).hexdigest(),
     )
     if gait.duration_s > MAX_GAIT_S:
         raise InputError(
