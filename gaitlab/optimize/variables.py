@@ -14,9 +14,9 @@ from ruamel.yaml import YAML
 from gaitlab.errors import OptimizeError
 from gaitlab.phases.gait import Gait
 from gaitlab.phases.load import gait_from_spec
-from gaitlab.phases.schema import PhaseFile
-from runtime.config import YamlDocument
-from runtime.errors import InputError
+from gaitlab.phases.schema import KickDurations, KickVariables, PhaseFile, WalkDurations, WalkVariables
+from runtime.config import FieldPath, YamlDocument
+from runtime.errors import InputError, did_you_mean
 from runtime.maths.profile import cosine_profile
 
 POSTURE_VARIABLES = (
@@ -71,36 +71,57 @@ def with_values(spec: PhaseFile, values: dict[tuple[str, ...], float]) -> PhaseF
     return spec
 
 
+def variable_path(
+    spec: PhaseFile,
+    document: YamlDocument,
+    where: FieldPath,
+    name: str,
+    allowed: tuple[str, ...] = POSTURE_VARIABLES,
+    verb: tuple[str, str] = ("freed", "free"),
+) -> tuple[str, ...]:
+    """The dotted path `name` of a numeric variable of `spec`'s walk or kick (one of `allowed`, or
+    `durations_s.<phase kind>`), refused at `where` of `document` otherwise."""
+    block = "walk" if spec.walk is not None else "kick" if spec.kick is not None else None
+    path = tuple(name.split("."))
+    if block is None or path[0] != block:
+        raise InputError(
+            [
+                document.problem(
+                    where, f"variables are `{block or 'walk|kick'}.<variable>` paths, found '{name}'"
+                )
+            ]
+        )
+    variables = WalkVariables if block == "walk" else KickVariables
+    fields = set(variables.model_fields)
+    kinds = set((WalkDurations if block == "walk" else KickDurations).model_fields)
+    if path[1:2] == ("durations_s",) and len(path) == 3 and path[2] in kinds:
+        return path
+    if len(path) == 2 and path[1] in allowed and path[1] in fields:
+        return path
+    last = path[-1]
+    known = kinds if path[1:2] == ("durations_s",) else fields
+    unknown = "" if last in known else f"no such variable{did_you_mean(last, sorted(known))}; "
+    raise InputError(
+        [
+            document.problem(
+                where,
+                f"'{name}' cannot be {verb[0]} ({unknown}{verb[1]} "
+                f"{', '.join(sorted(fields.intersection(allowed)))} or durations_s.<phase kind>)",
+            )
+        ]
+    )
+
+
 def free_variables(spec: PhaseFile, document: YamlDocument) -> list[FreeVariable]:
     """The file's free variables, validated: known, numeric, set explicitly, inside their bounds."""
     if spec.optimize is None:
         raise InputError(
             [document.problem((), "no `optimize:` block: mark the free variables and their bounds")]
         )
-    block = "walk" if spec.walk is not None else "kick" if spec.kick is not None else None
     found = []
     for name, (lower, upper) in spec.optimize.free.items():
         where = ("optimize", "free", name)
-        path = tuple(name.split("."))
-        if block is None or path[0] != block:
-            raise InputError(
-                [
-                    document.problem(
-                        where, f"free variables are `{block or 'walk|kick'}.<variable>` paths, found '{name}'"
-                    )
-                ]
-            )
-        if not (path[1:2] == ("durations_s",) and len(path) == 3) and not (
-            len(path) == 2 and path[1] in POSTURE_VARIABLES
-        ):
-            raise InputError(
-                [
-                    document.problem(
-                        where,
-                        f"'{name}' cannot be freed; free {', '.join(POSTURE_VARIABLES)} or durations_s.<phase kind>",
-                    )
-                ]
-            )
+        path = variable_path(spec, document, where, name)
         value = value_at(spec, path)
         if not isinstance(value, int | float) or isinstance(value, bool):
             raise InputError(
@@ -188,16 +209,24 @@ def collocation_samples(
 
 def written_back(path: Path, variables: list[FreeVariable], values: np.ndarray) -> str:
     """The file's text with the new values, comments and layout kept (round-trip YAML)."""
+    return with_values_written(
+        path.read_text(), {v.path: float(x) for v, x in zip(variables, values, strict=True)}
+    )
+
+
+def with_values_written(text: str, values: dict[tuple[str, ...], object]) -> str:
+    """A phase file's `text` with the dotted-path `values` set, comments and layout kept (round-trip
+    YAML; the mappings on the way are made when missing)."""
     # ruamel's round-trip loader is safe, and the file was validated (no tags) before
     round_trip = YAML(typ="rt")
     round_trip.preserve_quotes = True
     round_trip.width = 4096
-    data = round_trip.load(path.read_text())
-    for variable, value in zip(variables, values, strict=True):
+    data = round_trip.load(text)
+    for path, value in values.items():
         node = data
-        for part in variable.path[:-1]:
-            node = node[part]
-        node[variable.path[-1]] = float(value)
+        for part in path[:-1]:
+            node = node.setdefault(part, {})
+        node[path[-1]] = value
     buffer = io.StringIO()
     round_trip.dump(data, buffer)
     return buffer.getvalue()
