@@ -23,6 +23,7 @@ from gaitlab.cli import (
     robot,
     schema,
     sim_server,
+    sweep,
     view,
 )
 from gaitlab.cli.exit_codes import EXIT_BAD_INPUT
@@ -35,6 +36,7 @@ COMMANDS = (
     schema,
     check,
     export,
+    sweep,
     retime,
     optimize,
     play,

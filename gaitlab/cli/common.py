@@ -63,9 +63,11 @@ def executor_from(args: argparse.Namespace, start_method: StartMethod = "fork") 
         if args.address is not None:
             raise UsageError("--address: only with --executor ray")
         return LocalExecutor(args.jobs, start_method)
-    from gaitlab.distributed import AUTO, LOCAL, RayExecutor
+    from gaitlab.distributed import AUTO, LOCAL, RayExecutor, connect
 
-    return RayExecutor(args.address or AUTO, args.jobs if args.address == LOCAL else None)
+    executor = RayExecutor(args.address or AUTO, args.jobs if args.address == LOCAL else None)
+    connect(executor.address, executor.cpus)  # an unreachable cluster is refused before anything is written
+    return executor
 
 
 def export_or_check(

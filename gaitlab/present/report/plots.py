@@ -437,3 +437,54 @@ def simulated_joints(analysis: GaitAnalysis, result: PlaybackResult) -> tuple[by
     for axes in (top, bottom):
         axes.grid(True, axis="y", lw=0.4, alpha=0.5)
     return _png(figure)
+
+
+def margin_against_speed(
+    speed_m_s: np.ndarray, margin_m: np.ndarray, passed: np.ndarray, required_margin_m: float
+) -> tuple[bytes, tuple[int, int]]:
+    """A sweep's variants: worst static margin [mm] against mean speed [mm/s], passing ones green."""
+    figure = _figure(7.0, 4.2)
+    axes = figure.add_subplot()
+    for mask, colour, label in (
+        (passed, "tab:green", "passes every check"),
+        (~passed, "tab:red", "fails a check"),
+    ):
+        if mask.any():
+            axes.scatter(
+                1000 * speed_m_s[mask], 1000 * margin_m[mask], s=14, c=colour, label=label, alpha=0.8
+            )
+    axes.axhline(
+        1000 * required_margin_m, color=REQUIRED_COLOUR, linestyle="--", label="required static margin"
+    )
+    axes.set_xlabel("mean speed [mm/s] (planned distance / duration)")
+    axes.set_ylabel("worst static margin [mm]")
+    axes.grid(alpha=0.3)
+    axes.legend(loc="best", fontsize="small")
+    return _png(figure)
+
+
+def passing_region(
+    x: np.ndarray, y: np.ndarray, passed: np.ndarray, x_label: str, y_label: str
+) -> tuple[bytes, tuple[int, int]]:
+    """The fraction of variants that pass at each (x, y) of two swept variables (over the others)."""
+    pairs, inverse = np.unique(np.column_stack([x, y]), axis=0, return_inverse=True)
+    inverse = inverse.reshape(-1)
+    fraction = np.bincount(inverse, weights=passed.astype(float)) / np.bincount(inverse)
+    figure = _figure(7.0, 4.8)
+    axes = figure.add_subplot()
+    drawn = axes.scatter(
+        pairs[:, 0],
+        pairs[:, 1],
+        c=fraction,
+        cmap="RdYlGn",
+        vmin=0.0,
+        vmax=1.0,
+        s=90,
+        marker="s",
+        edgecolors="grey",
+    )
+    figure.colorbar(drawn, ax=axes, label="fraction of variants that pass")
+    axes.set_xlabel(x_label)
+    axes.set_ylabel(y_label)
+    axes.grid(alpha=0.3)
+    return _png(figure)
