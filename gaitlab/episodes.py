@@ -144,7 +144,9 @@ class EpisodeSummary:
 
 
 def run_episode(spec: EpisodeSpec) -> EpisodeSummary:
-    """Run one episode (in this process: MUJOCO_GL must already be set) and summarize it."""
+    """Run one episode (in this process, where MuJoCo renders headless unless MUJOCO_GL says otherwise;
+    it must be set before mujoco is first imported) and summarize it."""
+    os.environ.setdefault("MUJOCO_GL", "egl")
     import numpy as np
 
     from runtime.robot.model import load_robot

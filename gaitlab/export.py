@@ -10,9 +10,10 @@ from __future__ import annotations
 import csv
 import io
 import json
+import tempfile
 import time
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -20,7 +21,8 @@ import numpy as np
 from gaitlab import __version__
 from gaitlab.analysis import GaitAnalysis, analyser_for
 from gaitlab.checks.registry import run_checks
-from gaitlab.checks.result import GaitReport
+from gaitlab.checks.result import GaitReport, report_from_dict
+from gaitlab.checks.simulation import SurvivalRequirement, simulation_checks
 from gaitlab.executor import Executor, LocalExecutor, Progress
 from gaitlab.files import write_atomically
 from gaitlab.phases.load import load_gait
@@ -129,6 +131,10 @@ class ExportTask:
     text: bytes
     formats: tuple[str, ...]
     required_margin_m: float | None
+    simulate: bool = False
+    """Also play the table in MuJoCo (`gaitlab.checks.simulation`); a table file (`*.table.npz`, such
+    as a retimed one) is checked by the checks it carries and by simulation."""
+    survival: SurvivalRequirement | None = None
 
 
 @dataclass(frozen=True)
@@ -152,10 +158,16 @@ def read_source(source: Path) -> bytes:
 def encode_one(task: ExportTask) -> Encoded:
     """Analyse and check one gait and encode its tables; nothing is written."""
     started = time.perf_counter()
+    if task.source.name.endswith(SUFFIX):
+        return Encoded(task.source, (), _table_report(task), time.perf_counter() - started)
     gait = load_gait(task.source, task.text)
     analysis = analyser_for(gait).analyse(gait)
     report = run_checks(analysis, task.required_margin_m)
     table = build_table(analysis, report)
+    if task.simulate:
+        extra = simulation_checks(analysis.robot, table, encode_table(table), task.survival)
+        report = GaitReport(report.gait, report.source, report.results + tuple(extra))
+        table = build_table(analysis, report)
     files = tuple(
         (f"{gait.name}{SUFFIX}", encode_table(table))
         if kind == "npz"
@@ -163,6 +175,27 @@ def encode_one(task: ExportTask) -> Encoded:
         for kind in task.formats
     )
     return Encoded(task.source, files, report, time.perf_counter() - started)
+
+
+def _table_report(task: ExportTask) -> GaitReport:
+    """The checks a table file carries, and with `simulate` its MuJoCo checks."""
+    from runtime.robot.model import load_robot
+    from runtime.table import read_table
+
+    with tempfile.TemporaryDirectory(prefix="gaitlab-check-") as folder:
+        path = Path(folder) / task.source.name
+        path.write_bytes(task.text)
+        try:
+            table = read_table(path)
+        except InputError as error:
+            raise InputError([replace(p, file=task.source) for p in error.problems]) from None
+    carried = report_from_dict(table.metadata.get("checks", {}), str(task.source))
+    if not task.simulate:
+        return carried
+    robot = load_robot(str(table.metadata.get("robot")))
+    return replace(
+        carried, results=carried.results + tuple(simulation_checks(robot, table, task.text, task.survival))
+    )
 
 
 def _written(encoded: Encoded, out_dir: Path) -> ExportResult:
@@ -210,12 +243,19 @@ def export_all(
     required_margin_m: float | None = None,
     progress: Progress[ExportResult | InputError] | None = None,
     executor: Executor | None = None,
+    simulate: tuple[bool, SurvivalRequirement | None] = (False, None),
 ) -> list[ExportResult | InputError]:
     """Export every source; results in source order. Bad input is returned per file, not raised.
 
     Runs on `executor` (default: `jobs` local worker processes); the workers get the files' contents
     and send the tables back, which are written here as they arrive."""
-    tasks = [ExportTask(source, read_source(source), formats, required_margin_m) for source in sources]
+    if formats:
+        for source in sources:
+            if source.name.endswith(SUFFIX):
+                raise InputError.single(source, "a joint table is checked (gaitlab check), not exported")
+    tasks = [
+        ExportTask(source, read_source(source), formats, required_margin_m, *simulate) for source in sources
+    ]
     results: dict[int, ExportResult | InputError] = {}
     for index, outcome in (executor or LocalExecutor(jobs)).map_unordered(_job, tasks):
         results[index] = outcome if isinstance(outcome, InputError) else _written(outcome, out_dir)

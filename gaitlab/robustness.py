@@ -33,6 +33,8 @@ Z_95 = 1.959963984540054
 """The standard normal quantile of 97.5 %: a two-sided 95 % interval."""
 DEFAULT_HARNESS = "runtime.sim.perturbations"
 """The module whose `KINDS` the perturbation sets use unless they name another."""
+MAX_TRIALS = 1000
+"""Trials per gait at most (`--trials`, a sweep's robustness)."""
 MAX_DISPLACEMENT_ERROR_M = 0.10
 MAX_HEADING_ERROR_RAD = math.radians(15)
 """A trial survives when the robot does not fall and ends this close to its planned displacement."""

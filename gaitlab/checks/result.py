@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import enum
 from dataclasses import asdict, dataclass
+from typing import Any
 
 import numpy as np
 
@@ -58,6 +59,15 @@ class GaitReport:
             "passed": self.passed,
             "checks": [asdict(r) for r in self.results],
         }
+
+
+def report_from_dict(data: dict[str, Any], source: str) -> GaitReport:
+    """The report `GaitReport.to_dict` gave (as a table's metadata carries it)."""
+    results = tuple(
+        CheckResult(**{**c, "status": Status(c["status"]), "where": Where(**c["where"])})
+        for c in data.get("checks", [])
+    )
+    return GaitReport(str(data.get("gait", "")), source, results)
 
 
 def where(analysis: GaitAnalysis, k: int, detail: str = "") -> Where:

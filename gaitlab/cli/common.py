@@ -78,8 +78,16 @@ def export_or_check(
 
     sources = gait_files(args.paths)
     executor = executor_from(args)
+    simulate = (getattr(args, "simulate", False), getattr(args, "survival", None))
     results = export_all(
-        sources, out_dir, formats, args.jobs, args.required_margin, export_progress(args.progress), executor
+        sources,
+        out_dir,
+        formats,
+        args.jobs,
+        args.required_margin,
+        export_progress(args.progress),
+        executor,
+        simulate,
     )
     bad = [r for r in results if not isinstance(r, ExportResult)]
     for error in bad:

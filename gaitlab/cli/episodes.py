@@ -12,12 +12,13 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import TYPE_CHECKING, Literal
 
-from gaitlab.cli.common import Subcommands, add_jobs_argument
+from gaitlab.cli.common import Subcommands, add_executor_arguments, add_jobs_argument, executor_from
 from gaitlab.cli.exit_codes import EXIT_CHECK_FAILED, EXIT_OK
 from gaitlab.errors import UsageError
 
 if TYPE_CHECKING:
     from gaitlab.episodes import EpisodeSummary
+    from gaitlab.executor import Executor
 
 DETECTION_RANGES_M = ((0.0, 1.0), (1.0, 2.0), (2.0, 4.0), (4.0, math.inf))
 """Ranges of the ball-detection summary [m]."""
@@ -45,6 +46,7 @@ def register(commands: Subcommands) -> None:
         "--role", choices=["attacker", "defender"], default="attacker", help="strategy (default: attacker)"
     )
     add_jobs_argument(episodes, "episodes run in parallel (worker processes)", 2)
+    add_executor_arguments(episodes)
     episodes.add_argument(
         "--record", type=Path, metavar="OUT.rrd", help="rerun recording of the first episode"
     )
@@ -74,6 +76,7 @@ def run(args: argparse.Namespace) -> int:
         args.record,
         args.json,
         pose_error,
+        executor=executor_from(args, "spawn"),
     )
 
 
@@ -89,6 +92,7 @@ def run_episodes(
     pose_error: tuple[float, float, float] | None = None,
     robot_name: str = "tulip",
     field_name: str = "robocup_2012_adult",
+    executor: Executor | None = None,
 ) -> int:
     """Run the episodes, print each as it ends and the score; write `json_out`. Exit 1 on a fall or an
     own goal."""
@@ -106,7 +110,9 @@ def run_episodes(
         flush=True,
     )
     started = time.perf_counter()
-    summaries = run_episodes(specs, jobs, progress=lambda summary: print(summary.line(), flush=True))
+    summaries = run_episodes(
+        specs, jobs, progress=lambda summary: print(summary.line(), flush=True), executor=executor
+    )
     wall = time.perf_counter() - started
     _print_score(summaries, count, time_limit_s, wall, jobs)
     if json_out is not None:

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from gaitlab.cli.common import Subcommands, add_jobs_argument
+from gaitlab.cli.common import Subcommands, add_executor_arguments, add_jobs_argument, executor_from
 from gaitlab.cli.exit_codes import EXIT_CHECK_FAILED, EXIT_OK
 
 if TYPE_CHECKING:
@@ -27,6 +27,7 @@ def register(commands: Subcommands) -> None:
         help="also play every table in MuJoCo",
     )
     add_jobs_argument(report, "gaits reported in parallel (worker processes)", 1)
+    add_executor_arguments(report)
     report.add_argument(
         "--required-margin", type=float, help="static margin every gait must keep [m] (overrides files)"
     )
@@ -50,7 +51,13 @@ def run(args: argparse.Namespace) -> int:
     from gaitlab.present.report.build import write_report
 
     result = write_report(
-        list(args.paths), Path(args.out), args.simulate, args.jobs, args.required_margin, progress=_line
+        list(args.paths),
+        Path(args.out),
+        args.simulate,
+        args.jobs,
+        args.required_margin,
+        progress=_line,
+        executor=executor_from(args),
     )
     print(f"report of {len(result.gaits)} gait(s): {result.index}")
     return EXIT_OK if result.passed else EXIT_CHECK_FAILED

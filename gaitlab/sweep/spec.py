@@ -23,7 +23,7 @@ from pydantic import Field, StrictInt, model_validator
 
 from gaitlab.optimize.variables import POSTURE_VARIABLES, variable_path, with_values_written
 from gaitlab.phases.schema import PhaseFile
-from gaitlab.robustness import Distribution, perturbation_set
+from gaitlab.robustness import MAX_TRIALS, Distribution, perturbation_set
 from runtime.config import PositiveReal, Real, StrictModel, YamlDocument, load_yaml, validate
 from runtime.errors import InputError
 
@@ -31,8 +31,6 @@ MAX_VALUES = 1000
 """Values one variable may give (a list, a range's steps, a random count)."""
 MAX_VARIANTS = 10_000
 """Variants one sweep may have (the product of the variables' value counts)."""
-MAX_TRIALS = 1000
-"""Robustness trials per variant."""
 SWEEP_VARIABLES = (*POSTURE_VARIABLES, "step_length_m", "step_width_m", "direction_deg", "turn_deg", "steps")
 """What may be swept besides `durations_s.<phase kind>`."""
 INTEGER_VARIABLES = ("steps",)

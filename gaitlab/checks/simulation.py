@@ -1,0 +1,144 @@
+"""The simulation checks of `gaitlab check --simulate`: the table, played in MuJoCo through the
+project's own runtime (`play_on_mujoco`: the Player, PD + gravity compensation), does what it plans.
+
+- `sim_no_fall`: no fall and no safety event (count, limit 0);
+- `sim_displacement`: the ground truth displacement within 5 % of the planned one (at least 20 mm,
+  for gaits that stay in place) [m];
+- `sim_heading`: the heading change within 5 % of the planned one (at least 5 deg) [rad];
+- `sim_survival` (with trials): the fraction of Monte Carlo trials of a perturbation set that the
+  table survives (`gaitlab.robustness`), at least the required fraction.
+
+Times are robot time, from the start of the 1 s start-up ramp; the phase is the table's at that time.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from gaitlab.checks.result import CheckResult, Status, Where
+from runtime.player import RAMP_S, PlaybackResult
+from runtime.robot.model import Robot
+from runtime.table import JointTable
+
+DISPLACEMENT_TOLERANCE = 0.05
+"""Largest displacement and heading error, as a fraction of the planned ones."""
+MIN_DISPLACEMENT_TOLERANCE_M = 0.02
+MIN_HEADING_TOLERANCE_RAD = math.radians(5)
+
+
+@dataclass(frozen=True)
+class SurvivalRequirement:
+    """How many perturbed trials a table must survive: `trials` of the set file `perturbations`,
+    drawn from `seed`, at least `fraction` survived."""
+
+    perturbations: str
+    trials: int
+    seed: int = 1
+    fraction: float = 0.9
+
+
+def _where(table: JointTable, time_s: float, detail: str) -> Where:
+    phases = table.metadata["phases"]
+    t = time_s - RAMP_S
+    index = max([i for i, p in enumerate(phases) if p["start_s"] <= t] or [0])
+    return Where(time_s, index, str(phases[index]["name"]), detail)
+
+
+def _result(
+    name: str, ok: bool, worst: float, limit: float, unit: str, where: Where, text: str
+) -> CheckResult:
+    return CheckResult(name, Status.PASS if ok else Status.FAIL, worst, limit, unit, where, text)
+
+
+def playback_checks(table: JointTable, result: PlaybackResult) -> list[CheckResult]:
+    """The no-fall, displacement and heading checks of one MuJoCo playback of `table`."""
+    from runtime.playback import planned_displacement
+
+    dx, dy, dyaw = planned_displacement([table])
+    end = Where(result.duration_s, len(table.metadata["phases"]) - 1, table.metadata["phases"][-1]["name"])
+    events = result.safety_events
+    fall = _where(table, events[0].time_s, events[0].detail) if events else end
+    checks = [
+        _result(
+            "sim_no_fall",
+            not result.fell and not events,
+            float(bool(result.fell) + len(events)),
+            0.0,
+            "count",
+            fall,
+            "falls and safety events (damping, stale state, faults) when played in MuJoCo",
+        )
+    ]
+    got = result.displacement_xy_m if result.displacement_xy_m is not None else np.full(2, np.nan)
+    error = float(np.hypot(got[0] - dx, got[1] - dy))
+    limit = max(DISPLACEMENT_TOLERANCE * math.hypot(dx, dy), MIN_DISPLACEMENT_TOLERANCE_M)
+    detail = f"walked ({got[0]:+.3f}, {got[1]:+.3f}) m of the planned ({dx:+.3f}, {dy:+.3f}) m"
+    checks.append(
+        _result(
+            "sim_displacement",
+            error <= limit,
+            error,
+            limit,
+            "m",
+            Where(end.time_s, end.phase_index, end.phase_name, detail),
+            "distance between the displacement in MuJoCo and the planned one",
+        )
+    )
+    heading = abs(float(result.heading_change_rad) - dyaw)
+    limit = max(DISPLACEMENT_TOLERANCE * abs(dyaw), MIN_HEADING_TOLERANCE_RAD)
+    detail = f"turned {math.degrees(result.heading_change_rad):+.1f} deg of the planned {math.degrees(dyaw):+.1f} deg"
+    checks.append(
+        _result(
+            "sim_heading",
+            heading <= limit,
+            heading,
+            limit,
+            "rad",
+            Where(end.time_s, end.phase_index, end.phase_name, detail),
+            "difference between the heading change in MuJoCo and the planned one",
+        )
+    )
+    return checks
+
+
+def survival_check(table_bytes: bytes, table: JointTable, requirement: SurvivalRequirement) -> CheckResult:
+    """The Monte Carlo survival check (trials run here, one after the other)."""
+    from gaitlab.robustness import batches, draw_trials, perturbation_set, run_batch, survival
+
+    perturbations = perturbation_set(requirement.perturbations)
+    trials = draw_trials(perturbations, requirement.trials, requirement.seed)
+    gait = str(table.metadata["gait"])
+    (batch,) = batches(
+        {gait: (str(table.metadata["robot"]), table_bytes)}, perturbations, trials, len(trials)
+    )
+    every = next(s for s in survival(run_batch(batch)) if s.perturbation == "all")
+    low, high = every.interval
+    detail = (
+        f"{every.survived} of {every.trials} trials of '{perturbations.name}' survived "
+        f"(95 % Wilson interval {100 * low:.0f}–{100 * high:.0f} %)"
+    )
+    end = table.metadata["phases"][-1]
+    return _result(
+        "sim_survival",
+        every.rate >= requirement.fraction,
+        every.rate,
+        requirement.fraction,
+        "ratio",
+        Where(float(table.metadata["duration_s"]), len(table.metadata["phases"]) - 1, end["name"], detail),
+        "fraction of perturbed MuJoCo playbacks that neither fall nor end off the plan",
+    )
+
+
+def simulation_checks(
+    robot: Robot, table: JointTable, table_bytes: bytes, requirement: SurvivalRequirement | None = None
+) -> list[CheckResult]:
+    """Play `table` in MuJoCo (and its perturbed trials when `requirement` is given): the checks."""
+    from runtime.sim.playback import play_on_mujoco
+
+    checks = playback_checks(table, play_on_mujoco(robot, [table]))
+    if requirement is not None:
+        checks.append(survival_check(table_bytes, table, requirement))
+    return checks
