@@ -50,7 +50,9 @@ def test_a_task_whose_worker_dies_is_retried(executor: Executor, tmp_path: Path)
     assert _attempts(tmp_path, 2) == 2
 
 
-def test_a_task_whose_worker_always_dies_is_lost_after_its_retries(executor: Executor, tmp_path: Path) -> None:
+def test_a_task_whose_worker_always_dies_is_lost_after_its_retries(
+    executor: Executor, tmp_path: Path
+) -> None:
     jobs = [Job(k, 0.1, str(tmp_path), "die" if k == 1 else "ok") for k in range(3)]
     seen = []
     with pytest.raises(WorkerLostError) as lost:

@@ -26,7 +26,8 @@ from tests.paths import REPOSITORY
 def test_variants_are_the_product_of_the_values_first_varying_slowest(tmp_path: Path) -> None:
     spec = write_spec(
         tmp_path,
-        GRID + "  walk.com_height_m: {random: {distribution: uniform, low: 0.60, high: 0.63, count: 2, seed: 4}}\n",
+        GRID
+        + "  walk.com_height_m: {random: {distribution: uniform, low: 0.60, high: 0.63, count: 2, seed: 4}}\n",
     )
     sweep = load_sweep(spec)
     assert sweep.names == ("walk.step_length_m", "walk.lift_height_m", "walk.com_height_m")
@@ -36,7 +37,9 @@ def test_variants_are_the_product_of_the_values_first_varying_slowest(tmp_path: 
     assert len(heights) == 2 and all(0.60 <= h <= 0.63 for h in heights)
     assert load_sweep(spec).variants == sweep.variants  # the seed makes the draws reproducible
     text = sweep.variant_text(5)
-    assert "step_length_m: 0.06" in text and "lift_height_m: 0.06" in text and "name: step_forward-00005" in text
+    assert (
+        "step_length_m: 0.06" in text and "lift_height_m: 0.06" in text and "name: step_forward-00005" in text
+    )
 
 
 def test_a_sweep_records_every_variant_once_and_writes_the_table(tmp_path: Path) -> None:
@@ -66,7 +69,9 @@ def test_a_torn_last_line_is_cut_and_a_record_is_written_once(tmp_path: Path) ->
     path.write_bytes(b'{"index": 0, "status": "pass"}\n{"index": 1, "sta')
     journal = Journal(path)
     assert list(journal.records) == [0]
-    assert journal.append({"index": 1, "status": "fail"}) and not journal.append({"index": 1, "status": "pass"})
+    assert journal.append({"index": 1, "status": "fail"}) and not journal.append(
+        {"index": 1, "status": "pass"}
+    )
     assert [json.loads(line)["index"] for line in path.read_text().splitlines()] == [0, 1]
 
 
@@ -144,7 +149,9 @@ def test_too_many_variants_are_refused(tmp_path: Path, capsys: pytest.CaptureFix
     assert f"variables.walk.step_length_m: the sweep would have more than {MAX_VARIANTS} variants" in err
 
 
-def test_an_unreachable_ray_address_exits_2_naming_it(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_an_unreachable_ray_address_exits_2_naming_it(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     out = tmp_path / "out"
     spec = write_spec(tmp_path, GRID)
     code = main(["sweep", str(spec), "--out", str(out), "--executor", "ray", "--address", "127.0.0.1:9"])

@@ -46,8 +46,12 @@ def test_a_sweep_on_the_cluster_gives_the_local_results(cluster: str, tmp_path: 
     spec = write_spec(tmp_path, GRID)
     assert main(["sweep", str(spec), "--out", str(tmp_path / "local"), "--jobs", "2"]) == 0
     try:
-        code = main(["sweep", str(spec), "--out", str(tmp_path / "ray"), "--executor", "ray", "--address", cluster])
+        code = main(
+            ["sweep", str(spec), "--out", str(tmp_path / "ray"), "--executor", "ray", "--address", cluster]
+        )
     finally:
         ray.shutdown()
     assert code == 0
-    assert (tmp_path / "local" / "results.csv").read_bytes() == (tmp_path / "ray" / "results.csv").read_bytes()
+    assert (tmp_path / "local" / "results.csv").read_bytes() == (
+        tmp_path / "ray" / "results.csv"
+    ).read_bytes()

@@ -33,11 +33,15 @@ def ray_instance() -> Iterator[None]:
     ray.shutdown()
 
 
-def test_the_same_sweep_gives_identical_results_locally_and_on_ray(ray_instance: None, tmp_path: Path) -> None:
+def test_the_same_sweep_gives_identical_results_locally_and_on_ray(
+    ray_instance: None, tmp_path: Path
+) -> None:
     sweep = load_sweep(write_spec(tmp_path, GRID))
     local = run_sweep(sweep, tmp_path / "local", LocalExecutor(2))
     on_ray = run_sweep(sweep, tmp_path / "ray", RayExecutor())
-    assert (tmp_path / "local" / "results.csv").read_bytes() == (tmp_path / "ray" / "results.csv").read_bytes()
+    assert (tmp_path / "local" / "results.csv").read_bytes() == (
+        tmp_path / "ray" / "results.csv"
+    ).read_bytes()
     assert (tmp_path / "local" / "results.parquet").read_bytes() == (
         tmp_path / "ray" / "results.parquet"
     ).read_bytes()
