@@ -26,9 +26,10 @@ typecheck: setup
 unit: setup
 	$(BIN)/python -m pytest -q
 
-# The shipped gaits must keep their margins: check them all, then export every table.
+# The shipped gaits must keep their margins and walk in MuJoCo as planned: check them all (--simulate),
+# then export every table.
 gaits: setup
-	$(BIN)/gaitlab check gaits/ --jobs 2 --no-progress
+	$(BIN)/gaitlab check gaits/ --simulate --jobs 2 --no-progress
 	$(BIN)/gaitlab export gaits/ --out build/tables --jobs 2 --no-progress
 	$(BIN)/gaitlab retime gaits/ --out build/tables
 
