@@ -5,6 +5,8 @@ The Ray half runs on a local Ray instance of 2 CPUs started and stopped here."""
 from __future__ import annotations
 
 import logging
+import subprocess
+import sys
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -13,6 +15,7 @@ import pytest
 from gaitlab.distributed import RayExecutor
 from gaitlab.executor import Executor, LocalExecutor, WorkerLostError, run_all
 from tests.gaitlab.tasks import Job, run
+from tests.paths import REPOSITORY
 
 
 @pytest.fixture(scope="module")
@@ -67,3 +70,14 @@ def test_a_task_that_fails_by_itself_is_not_retried(executor: Executor, tmp_path
     with pytest.raises(ValueError, match="task 0 fails by itself"):
         run_all(executor, run, jobs)
     assert _attempts(tmp_path, 0) == 1
+
+
+def test_the_local_side_never_imports_ray() -> None:
+    """`import gaitlab`, the CLI and a local fan-out run without loading Ray."""
+    code = (
+        "import sys; import gaitlab, gaitlab.cli, gaitlab.executor, gaitlab.export, gaitlab.sweep.run; "
+        "from gaitlab.cli import main; main(['check', 'gaits/tulip/stand.yaml', '--jobs', '2']); "
+        "print('ray' in sys.modules)"
+    )
+    done = subprocess.run([sys.executable, "-c", code], cwd=REPOSITORY, capture_output=True, text=True, check=True)
+    assert done.stdout.strip().endswith("False")
