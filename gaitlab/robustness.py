@@ -140,18 +140,19 @@ def harness_kinds(module: str) -> Mapping[str, PerturbationKind]:
 
 
 def perturbation_set(
-    reference: str, document: YamlDocument | None = None, where: FieldPath = ()
+    reference: str, document: YamlDocument | None = None, where: FieldPath = (), text: bytes | None = None
 ) -> PerturbationSet:
-    """Load a perturbation set file (a path; relative to `document`'s folder when given) and check its
-    kinds and parameters against the harness. InputError, located, when it cannot be used."""
+    """Load a perturbation set file (a path, relative to `document`'s folder when given; or its
+    contents `text`, shipped to a worker) and check its kinds and parameters against the harness.
+    InputError, located, when it cannot be used."""
     base = document.path.parent if document is not None else Path(".")
     path = Path(reference) if Path(reference).is_absolute() else base / reference
-    if not path.is_file():
+    if text is None and not path.is_file():
         problem = f"no perturbation set file at {path}"
-        raise InputError(
-            [document.problem(where, problem)] if document else [InputError.single(path, problem).problems[0]]
-        )
-    set_document = load_yaml(path)
+        if document is not None:
+            raise InputError([document.problem(where, problem)])
+        raise InputError.single(path, problem)
+    set_document = load_yaml(path, text)
     spec = validate(PerturbationSetFile, set_document)
     try:
         kinds = harness_kinds(spec.harness)
@@ -175,7 +176,9 @@ def perturbation_set(
                     )
                 ]
             )
-        for parameter in set(perturbation.parameters) ^ set(kind.parameters):
+        wrong = sorted(set(perturbation.parameters) ^ set(kind.parameters))
+        if wrong:
+            parameter = wrong[0]
             raise InputError(
                 [
                     set_document.problem(

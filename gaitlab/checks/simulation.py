@@ -31,10 +31,12 @@ MIN_HEADING_TOLERANCE_RAD = math.radians(5)
 
 @dataclass(frozen=True)
 class SurvivalRequirement:
-    """How many perturbed trials a table must survive: `trials` of the set file `perturbations`,
-    drawn from `seed`, at least `fraction` survived."""
+    """How many perturbed trials a table must survive: `trials` of the set file `perturbations`
+    (its path, naming it), drawn from `seed`, at least `fraction` survived."""
 
     perturbations: str
+    text: bytes
+    """The set file's contents (shipped to the worker, which reads no file)."""
     trials: int
     seed: int = 1
     fraction: float = 0.9
@@ -108,7 +110,7 @@ def survival_check(table_bytes: bytes, table: JointTable, requirement: SurvivalR
     """The Monte Carlo survival check (trials run here, one after the other)."""
     from gaitlab.robustness import batches, draw_trials, perturbation_set, run_batch, survival
 
-    perturbations = perturbation_set(requirement.perturbations)
+    perturbations = perturbation_set(requirement.perturbations, text=requirement.text)
     trials = draw_trials(perturbations, requirement.trials, requirement.seed)
     gait = str(table.metadata["gait"])
     (batch,) = batches(

@@ -49,6 +49,7 @@ def _survival(args: argparse.Namespace) -> SurvivalRequirement | None:
             raise UsageError("--perturbations: only with --trials N")
         return None
     from gaitlab.checks.simulation import SurvivalRequirement
+    from gaitlab.export import read_source
     from gaitlab.robustness import MAX_TRIALS, perturbation_set
 
     if not args.simulate:
@@ -61,9 +62,10 @@ def _survival(args: argparse.Namespace) -> SurvivalRequirement | None:
         raise UsageError(
             f"--required-survival: expected a fraction in (0, 1], found {args.required_survival}"
         )
-    path = str(args.perturbations.resolve())
-    perturbation_set(path)
-    return SurvivalRequirement(path, args.trials, args.seed, args.required_survival)
+    path = args.perturbations.resolve()
+    text = read_source(path)
+    perturbation_set(str(path), text=text)
+    return SurvivalRequirement(str(path), text, args.trials, args.seed, args.required_survival)
 
 
 def run(args: argparse.Namespace) -> int:

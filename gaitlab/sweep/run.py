@@ -50,7 +50,9 @@ class VariantTask:
     trials: int = 0
     seed: int = 0
     perturbations: str = ""
-    """A perturbation set file (absolute path) when robustness is asked."""
+    """The perturbation set file when robustness is asked (it names the set in messages)."""
+    perturbations_text: bytes = b""
+    """Its contents: the worker reads no file."""
 
 
 @dataclass(frozen=True)
@@ -102,7 +104,7 @@ def _evaluate(task: VariantTask) -> VariantOutcome:
 def _robustness(task: VariantTask, gait: str, robot: str, table: bytes) -> dict[str, Any]:
     from gaitlab.robustness import batches, draw_trials, perturbation_set, run_batch, survival
 
-    perturbations = perturbation_set(task.perturbations)
+    perturbations = perturbation_set(task.perturbations, text=task.perturbations_text)
     trials = draw_trials(perturbations, task.trials, task.seed)
     (batch,) = batches({gait: (robot, table)}, perturbations, trials, len(trials))
     every = next(s for s in survival(run_batch(batch)) if s.perturbation == "all")
@@ -173,7 +175,12 @@ def tasks_of(sweep: Sweep) -> list[VariantTask]:
     if robustness is not None:
         path = Path(robustness.perturbations)
         path = path if path.is_absolute() else (sweep.spec_path.parent / path).resolve()
-        extra = {"trials": robustness.trials, "seed": robustness.seed, "perturbations": str(path)}
+        extra = {
+            "trials": robustness.trials,
+            "seed": robustness.seed,
+            "perturbations": str(path),
+            "perturbations_text": path.read_bytes(),
+        }
     return [
         VariantTask(
             index,

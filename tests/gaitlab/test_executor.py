@@ -79,5 +79,7 @@ def test_the_local_side_never_imports_ray() -> None:
         "from gaitlab.cli import main; main(['check', 'gaits/tulip/stand.yaml', '--jobs', '2']); "
         "print('ray' in sys.modules)"
     )
-    done = subprocess.run([sys.executable, "-c", code], cwd=REPOSITORY, capture_output=True, text=True, check=True)
+    done = subprocess.run(
+        [sys.executable, "-c", code], cwd=REPOSITORY, capture_output=True, text=True, check=True
+    )
     assert done.stdout.strip().endswith("False")

@@ -169,3 +169,20 @@ def test_an_out_folder_with_a_sweep_needs_resume(tmp_path: Path, capsys: pytest.
     spec.write_text(spec.read_text().replace("0.03", "0.04"))
     assert main(["sweep", str(spec), "--out", str(out), "--resume"]) == 2
     assert "holds another sweep" in capsys.readouterr().err
+
+
+def test_robustness_where_asked(tmp_path: Path) -> None:
+    """Passing variants get their Monte Carlo survival (the minimal harness of the tests); the table
+    carries its rate and 95 % interval."""
+    from tests.gaitlab.test_robustness import write_set
+
+    write_set(tmp_path)
+    extra = "robustness: {perturbations: perturbations.yaml, trials: 2, seed: 5}\n"
+    spec = write_spec(tmp_path, "  walk.step_length_m: {values: [0.06, 0.30]}\n", extra)
+    records = run_sweep(load_sweep(spec), tmp_path / "out", LocalExecutor(1))
+    robust = records[0]["robustness"]
+    assert robust["trials"] == 2 and 0 <= robust["survived"] <= 2
+    assert robust["low"] <= robust["rate"] <= robust["high"]
+    assert "robustness" not in records[1]  # refused: nothing to perturb
+    table = pq.read_table(tmp_path / "out" / "results.parquet").to_pydict()
+    assert table["robustness_rate"] == [robust["rate"], None]
