@@ -4,6 +4,7 @@ errors in perturbation sets, and trials on an executor giving what direct playba
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
@@ -132,3 +133,30 @@ def test_trials_on_an_executor_are_the_direct_playbacks(
         )
     )
     assert not math.isnan(rows["all"].rate)
+
+
+def test_the_monte_carlo_command_prints_survival_per_gait_and_perturbation(
+    tmp_path: Path, exported_tables: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`run_monte_carlo` as `gaitlab robustness --trials N` calls it (issue 14's command adds the
+    arguments): one row per perturbation and one for all, each with its Wilson interval."""
+    import argparse
+
+    from gaitlab.cli.montecarlo import add_monte_carlo_arguments, run_monte_carlo
+
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--json", type=Path)
+    add_monte_carlo_arguments(parser)
+    perturbations = write_set(tmp_path)
+    out = tmp_path / "survival.json"
+    args = parser.parse_args(
+        ["--trials", "4", "--seed", "2", "--perturbations", str(perturbations), "--json", str(out)]
+    )
+    assert run_monte_carlo(args, [exported_tables / "stand.table.npz"]) == 0
+    text = capsys.readouterr().out
+    assert "stand: 4 trials of 'perturbations' (seed 2)" in text
+    rows = {r["perturbation"]: r for r in json.loads(out.read_text())}
+    assert set(rows) == {"heavy_torso", "slippery", "all"} and rows["all"]["trials"] == 4
+    assert rows["all"]["wilson_95"] == list(wilson_interval(rows["all"]["survived"], 4))
+    assert f"{rows['all']['survived']:>4d}/4" in text

@@ -1,5 +1,5 @@
 """The summary page of a sweep (`gaitlab sweep`, index.html in its folder): what was swept, how many
-variants pass, margin against speed, the passing region of two variables, and the passing variants
+variants pass, margin against speed, the passing region of the two variables that matter most, and the passing variants
 fastest first, each linked to its phase file (and table), so that a designer can pick one."""
 
 from __future__ import annotations
@@ -26,10 +26,21 @@ def _numbers(values: Sequence[Any]) -> np.ndarray:
     return np.array([np.nan if v is None else float(v) for v in values])
 
 
-def _region_variables(sweep: Sweep) -> tuple[str, str] | None:
-    """The first two variables that take more than one value."""
-    varied = [name for k, name in enumerate(sweep.names) if len({v[k] for v in sweep.variants}) > 1]
-    return (varied[0], varied[1]) if len(varied) >= 2 else None
+def _region_variables(sweep: Sweep, passed: np.ndarray) -> tuple[str, str] | None:
+    """The two varied variables whose values change the pass fraction most (the largest spread of
+    the fraction of passing variants between their values), in spec order."""
+    spreads = {}
+    for k, name in enumerate(sweep.names):
+        values = np.array([v[k] for v in sweep.variants], dtype=float)
+        distinct = np.unique(values)
+        if len(distinct) > 1:
+            fractions = [passed[values == value].mean() for value in distinct]
+            spreads[name] = max(fractions) - min(fractions)
+    if len(spreads) < 2:
+        return None
+    top = sorted(spreads, key=lambda name: -spreads[name])[:2]
+    first, second = sorted(top, key=sweep.names.index)
+    return first, second
 
 
 def _figures(
@@ -51,7 +62,7 @@ def _figures(
             "distance over duration). Green: passes every check; red: fails one. Dashed: the required margin.",
         )
     )
-    region = _region_variables(sweep)
+    region = _region_variables(sweep, passed)
     if region is not None:
         x, y = (np.array(table[name], dtype=float) for name in region)
         drawn = plots.passing_region(x, y, passed, region[0], region[1])
@@ -61,8 +72,9 @@ def _figures(
                 "figures/passing_region.png",
                 drawn[1],
                 f"passing region of {region[0]} and {region[1]}",
-                f"At each value pair of {region[0]} and {region[1]}: the fraction of variants (over the other "
-                "variables) that pass every check; variants refused at load count as failing.",
+                f"At each value pair of {region[0]} and {region[1]} (the two variables that change the "
+                "outcome most): the fraction of variants, over the other variables, that pass every check; "
+                "variants refused at load count as failing.",
             )
         )
     return images
