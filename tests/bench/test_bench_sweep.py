@@ -6,6 +6,7 @@ About 2 minutes on 2 cores; run with `make bench` (prints the figures and keeps 
 
 from __future__ import annotations
 
+import itertools
 import shutil
 import time
 from pathlib import Path
@@ -15,19 +16,30 @@ import numpy as np
 import pyarrow.parquet as pq
 
 from gaitlab.cli import main
-from tests.gaitlab.test_report import chromium, png_size, screenshot
+from tests.gaitlab.test_report import SCREENSHOTS, chromium, png_size, screenshot
 from tests.paths import REPOSITORY
 
 __all__ = ["chromium"]  # the fixture, used by name
 
 SPEC = REPOSITORY / "examples" / "walk_forward_sweep.yaml"
-KEPT = REPOSITORY / "reports" / "screenshots" / "sweep_walk_forward.png"
+KEPT = SCREENSHOTS / "sweep_walk_forward.png"
 
 
 def test_a_200_variant_sweep_of_walk_forward(tmp_path: Path, chromium: Path) -> None:
     out = tmp_path / "sweep"
     started = time.perf_counter()
-    arguments = ["sweep", str(SPEC), "--out", str(out), "--executor", "ray", "--address", "local", "--jobs", "2"]
+    arguments = [
+        "sweep",
+        str(SPEC),
+        "--out",
+        str(out),
+        "--executor",
+        "ray",
+        "--address",
+        "local",
+        "--jobs",
+        "2",
+    ]
     code = main(arguments)
     wall = time.perf_counter() - started
     assert code == 0
@@ -42,7 +54,7 @@ def test_a_200_variant_sweep_of_walk_forward(tmp_path: Path, chromium: Path) -> 
         f"\n200 variants in {wall:.0f} s ({200 / wall:.2f} variants/s, 2 Ray workers): {passed.sum()} pass; "
         + "; ".join(f"CoM {h:.2f} m: {100 * f:.0f} % pass" for h, f in zip(heights, fractions, strict=True))
     )
-    assert all(later <= earlier for earlier, later in zip(fractions, fractions[1:], strict=False))
+    assert all(later <= earlier for earlier, later in itertools.pairwise(fractions))
     assert fractions[0] == 1.0 and fractions[-1] < 1.0
     for h in heights:
         at = com == h
