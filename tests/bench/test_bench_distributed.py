@@ -1,6 +1,6 @@
 """Benchmark: throughput of the executors in one run, as ratios. Tasks per second with 1 and 2
 workers on the local pool and on Ray (a local instance of as many CPUs), for sweep variants of
-step_forward (about 0.3 s of work each) and for empty tasks, whose rate gives each engine's per-task
+step_forward (about 0.1 s of work each once warm) and for empty tasks, whose rate gives each engine's per-task
 overhead. Each engine is warmed up first (Ray's workers load the compiled CasADi functions once).
 Run with `make bench`; absolute figures vary with the load of the machine, the ratios less."""
 
@@ -18,7 +18,7 @@ from gaitlab.sweep.spec import load_sweep
 from tests.gaitlab.sweeps import write_spec
 from tests.gaitlab.tasks import Job, run
 
-VARIANTS = 16
+VARIANTS = 48
 EMPTY_TASKS = 400
 
 
