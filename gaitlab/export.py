@@ -10,10 +10,9 @@ from __future__ import annotations
 import csv
 import io
 import json
-import tempfile
 import time
 from collections.abc import Iterable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -21,8 +20,8 @@ import numpy as np
 from gaitlab import __version__
 from gaitlab.analysis import GaitAnalysis, analyser_for
 from gaitlab.checks.registry import run_checks
-from gaitlab.checks.result import GaitReport, report_from_dict
-from gaitlab.checks.simulation import SurvivalRequirement, simulation_checks
+from gaitlab.checks.result import GaitReport
+from gaitlab.checks.simulation import SurvivalRequirement, simulation_checks, table_file_report
 from gaitlab.executor import Executor, LocalExecutor, Progress
 from gaitlab.files import write_atomically
 from gaitlab.phases.load import load_gait
@@ -159,7 +158,8 @@ def encode_one(task: ExportTask) -> Encoded:
     """Analyse and check one gait and encode its tables; nothing is written."""
     started = time.perf_counter()
     if task.source.name.endswith(SUFFIX):
-        return Encoded(task.source, (), _table_report(task), time.perf_counter() - started)
+        report = table_file_report(task.source, task.text, task.simulate, task.survival)
+        return Encoded(task.source, (), report, time.perf_counter() - started)
     gait = load_gait(task.source, task.text)
     analysis = analyser_for(gait).analyse(gait)
     report = run_checks(analysis, task.required_margin_m)
@@ -175,27 +175,6 @@ def encode_one(task: ExportTask) -> Encoded:
         for kind in task.formats
     )
     return Encoded(task.source, files, report, time.perf_counter() - started)
-
-
-def _table_report(task: ExportTask) -> GaitReport:
-    """The checks a table file carries, and with `simulate` its MuJoCo checks."""
-    from runtime.robot.model import load_robot
-    from runtime.table import read_table
-
-    with tempfile.TemporaryDirectory(prefix="gaitlab-check-") as folder:
-        path = Path(folder) / task.source.name
-        path.write_bytes(task.text)
-        try:
-            table = read_table(path)
-        except InputError as error:
-            raise InputError([replace(p, file=task.source) for p in error.problems]) from None
-    carried = report_from_dict(table.metadata.get("checks", {}), str(task.source))
-    if not task.simulate:
-        return carried
-    robot = load_robot(str(table.metadata.get("robot")))
-    return replace(
-        carried, results=carried.results + tuple(simulation_checks(robot, table, task.text, task.survival))
-    )
 
 
 def _written(encoded: Encoded, out_dir: Path) -> ExportResult:

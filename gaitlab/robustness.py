@@ -2,8 +2,10 @@
 Wilson interval per gait and per perturbation.
 
 The perturbations themselves are the harness's (issue 14, `runtime/sim/`): this module takes them
-through a small interface, `PerturbationKind` (a name, the parameters it takes, and `play`: one
-MuJoCo playback of the tables under one perturbation), found in a harness module's `KINDS` mapping.
+through a small interface, `PerturbationKind` (the parameters it takes, and `play`: one MuJoCo
+playback of the tables under one perturbation, returning the Player's `PlaybackResult`), found in a
+harness module's `KINDS` mapping (name -> kind); a trial survives when it neither falls nor ends
+more than 0.10 m or 15 deg off the plan.
 A perturbation set file (strict YAML, `PerturbationSetFile`) names the harness module and, per
 perturbation, its kind and a distribution for each parameter. Trials are drawn from one seed, so a
 run is reproducible; they run on any executor, a chunk of trials of one table per task (the table's
@@ -26,6 +28,7 @@ from pydantic import Field, model_validator
 from gaitlab.executor import Executor
 from runtime.config import FieldPath, PositiveReal, Real, StrictModel, YamlDocument, load_yaml, validate
 from runtime.errors import InputError, did_you_mean
+from runtime.player import PlaybackResult
 from runtime.robot.model import Robot
 from runtime.table import JointTable
 
@@ -69,16 +72,29 @@ class TrialOutcome:
         )
 
 
+def outcome_of(result: PlaybackResult, tables: list[JointTable]) -> TrialOutcome:
+    """A perturbed playback judged against the tables' plan: fell, and how far off it ended."""
+    from runtime.playback import planned_displacement
+
+    dx, dy, dyaw = planned_displacement(tables)
+    got = result.displacement_xy_m
+    error = math.inf if got is None else math.hypot(float(got[0]) - dx, float(got[1]) - dy)
+    heading = math.remainder(float(result.heading_change_rad) - dyaw, math.tau)
+    events = "; ".join(f"{e.state.value} at {e.time_s:.2f} s: {e.detail}" for e in result.safety_events)
+    return TrialOutcome(bool(result.fell), error, heading, events)
+
+
 class PerturbationKind(Protocol):
-    """One kind of perturbation of the harness: its parameters (SI units and radians, e.g. a push's
-    `force_N`, `direction_rad`, `time_fraction`) and one playback under given values."""
+    """One kind of perturbation of the harness (on-board types only: the harness lives in
+    runtime/sim/ and imports nothing of gaitlab): its parameters (SI units and radians, e.g. a push's
+    `force_N`, `direction_rad`, `time_fraction`) and one MuJoCo playback under given values."""
 
     @property
     def parameters(self) -> tuple[str, ...]: ...
 
     def play(
         self, robot: Robot, tables: list[JointTable], parameters: Mapping[str, float]
-    ) -> TrialOutcome: ...
+    ) -> PlaybackResult: ...
 
 
 class Distribution(StrictModel):
@@ -247,7 +263,11 @@ def run_batch(batch: TrialBatch) -> list[TrialResult]:
         check_sequence([(path, table)], robot)
     kinds = harness_kinds(batch.harness)
     return [
-        TrialResult(batch.gait, trial, kinds[trial.kind].play(robot, [table], dict(trial.parameters)))
+        TrialResult(
+            batch.gait,
+            trial,
+            outcome_of(kinds[trial.kind].play(robot, [table], dict(trial.parameters)), [table]),
+        )
         for trial in batch.trials
     ]
 

@@ -9,16 +9,21 @@ project's own runtime (`play_on_mujoco`: the Player, PD + gravity compensation),
   table survives (`gaitlab.robustness`), at least the required fraction.
 
 Times are robot time, from the start of the 1 s start-up ramp; the phase is the table's at that time.
+A table file (a retimed one) is checked by the checks its metadata carries plus these
+(`table_file_report`).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+import tempfile
+from dataclasses import dataclass, replace
+from pathlib import Path
 
 import numpy as np
 
-from gaitlab.checks.result import CheckResult, Status, Where
+from gaitlab.checks.result import CheckResult, GaitReport, Status, Where, report_from_dict
+from runtime.errors import InputError
 from runtime.player import RAMP_S, PlaybackResult
 from runtime.robot.model import Robot
 from runtime.table import JointTable
@@ -144,3 +149,27 @@ def simulation_checks(
     if requirement is not None:
         checks.append(survival_check(table_bytes, table, requirement))
     return checks
+
+
+def table_file_report(
+    source: Path, text: bytes, simulate: bool, requirement: SurvivalRequirement | None
+) -> GaitReport:
+    """The checks a table file (its bytes `text`, found at `source`) carries in its metadata, and
+    with `simulate` its simulation checks."""
+    from runtime.robot.model import load_robot
+    from runtime.table import read_table
+
+    with tempfile.TemporaryDirectory(prefix="gaitlab-check-") as folder:
+        path = Path(folder) / source.name
+        path.write_bytes(text)
+        try:
+            table = read_table(path)
+        except InputError as error:
+            raise InputError([replace(p, file=source) for p in error.problems]) from None
+    carried = report_from_dict(table.metadata.get("checks", {}), str(source))
+    if not simulate:
+        return carried
+    robot = load_robot(str(table.metadata.get("robot")))
+    return replace(
+        carried, results=carried.results + tuple(simulation_checks(robot, table, text, requirement))
+    )

@@ -69,7 +69,9 @@ def test_a_200_variant_sweep_of_walk_forward(tmp_path: Path, chromium: Path) -> 
     red, green, blue = pixels[..., 0], pixels[..., 1], pixels[..., 2]
     greens = float(np.mean((green > 0.35) & (red < 0.3) & (blue < 0.35)))
     reds = float(np.mean((red > 0.55) & (green < 0.25) & (blue < 0.25)))
-    print(f"screenshot: {100 * greens:.2f} % green and {100 * reds:.2f} % red pixels (the figures' pass/fail)")
+    print(
+        f"screenshot: {100 * greens:.2f} % green and {100 * reds:.2f} % red pixels (the figures' pass/fail)"
+    )
     assert greens > 3e-4 and reds > 3e-4, "the figures did not render"
     KEPT.parent.mkdir(parents=True, exist_ok=True)
     shutil.copyfile(shot, KEPT)

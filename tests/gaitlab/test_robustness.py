@@ -17,6 +17,7 @@ from gaitlab.robustness import (
     Z_95,
     batches,
     draw_trials,
+    outcome_of,
     perturbation_set,
     run_trials,
     survival,
@@ -114,7 +115,9 @@ def test_trials_on_an_executor_are_the_direct_playbacks(
     assert len(tasks) == 3
     results = run_trials(LocalExecutor(2), tasks)
     table = read_table(path)
-    direct = [KINDS[t.kind].play(tulip, [table], dict(t.parameters)).survived for t in trials]
+    direct = [
+        outcome_of(KINDS[t.kind].play(tulip, [table], dict(t.parameters)), [table]).survived for t in trials
+    ]
     assert [r.outcome.survived for r in results] == direct
     rows = {row.perturbation: row for row in survival(results)}
     assert rows["all"].trials == 6 and rows["all"].survived == sum(direct)
