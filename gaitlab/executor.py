@@ -59,8 +59,9 @@ class LocalExecutor:
 
     `start_method` "spawn" gives each worker a fresh interpreter: needed where a library fixes its
     state at import (MuJoCo's rendering backend); "fork" starts faster. At most `jobs` tasks are
-    handed out at a time, so when a worker dies (the pool breaks) the tasks then running are known:
-    each is charged an attempt and handed to a new pool.
+    handed out at a time, so when a worker dies (the pool breaks) the tasks then running are known;
+    they are run again one at a time, where a death is the task's own: a task whose worker dies
+    `retries` + 1 times alone is lost, the others go on.
     """
 
     jobs: int = 1
@@ -75,32 +76,33 @@ class LocalExecutor:
                 yield index, function(task)
             return
         workers = min(self.jobs, len(tasks))
-        todo = deque(range(len(tasks)))
-        attempts = [0] * len(tasks)
+        todo: deque[int] = deque(range(len(tasks)))
+        suspects: deque[int] = deque()
+        deaths = [0] * len(tasks)
         lost: list[int] = []
-
-        def charge(index: int) -> None:
-            attempts[index] += 1
-            (todo if attempts[index] <= self.retries else lost).append(index)
-
-        while todo:
-            with ProcessPoolExecutor(max_workers=workers, mp_context=get_context(self.start_method)) as pool:
+        while todo or suspects:
+            alone = bool(suspects)  # a suspect runs by itself: a death then is its own
+            queue, width = (suspects, 1) if alone else (todo, workers)
+            with ProcessPoolExecutor(max_workers=width, mp_context=get_context(self.start_method)) as pool:
                 running: dict[Future[Result], int] = {}
                 broken = False
-                while (todo or running) and not broken:
-                    while todo and len(running) < workers:
-                        index = todo.popleft()
+                while (queue or running) and not broken:
+                    while queue and len(running) < width:
+                        index = queue.popleft()
                         running[pool.submit(function, tasks[index])] = index
                     finished, _ = wait(running, return_when=FIRST_COMPLETED)
                     for future in finished:
                         index = running.pop(future)
-                        if isinstance(future.exception(), BrokenProcessPool):
-                            broken = True  # a worker died: every task then running is charged
-                            charge(index)
-                        else:
+                        if not isinstance(future.exception(), BrokenProcessPool):
                             yield index, future.result()
-                for index in running.values():
-                    charge(index)
+                            continue
+                        broken = True
+                        if not alone:
+                            suspects.append(index)
+                            continue
+                        deaths[index] += 1
+                        (suspects if deaths[index] <= self.retries else lost).append(index)
+                suspects.extend(running.values())  # running when a worker died: suspects too
         if lost:
             raise WorkerLostError(sorted(lost), self.retries + 1, "a local worker process died")
 

@@ -56,13 +56,16 @@ def test_a_task_whose_worker_dies_is_retried(executor: Executor, tmp_path: Path)
 def test_a_task_whose_worker_always_dies_is_lost_after_its_retries(
     executor: Executor, tmp_path: Path
 ) -> None:
-    jobs = [Job(k, 0.1, str(tmp_path), "die" if k == 1 else "ok") for k in range(3)]
+    # task 0 is still running when task 1's worker dies: a bystander, never charged with the death
+    jobs = [Job(k, 1.0 if k == 0 else 0.1, str(tmp_path), "die" if k == 1 else "ok") for k in range(3)]
     seen = []
     with pytest.raises(WorkerLostError) as lost:
         seen.extend(index for index, _ in executor.map_unordered(run, jobs))
     assert lost.value.indices == (1,) and lost.value.attempts == 3
     assert sorted(seen) == [0, 2]  # the others finished before the loss was reported
-    assert _attempts(tmp_path, 1) == 3
+    # Ray knows whose worker died: 3 attempts. The local pool runs the tasks a worker died under
+    # again one at a time, so there the first death may have been shared: 3 alone, 4 in all.
+    assert _attempts(tmp_path, 1) in (3, 4)
 
 
 def test_a_task_that_fails_by_itself_is_not_retried(executor: Executor, tmp_path: Path) -> None:
