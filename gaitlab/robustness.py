@@ -260,7 +260,7 @@ def run_batch(batch: TrialBatch) -> list[TrialResult]:
         path.write_bytes(batch.table)
         table = read_table(path)
         validate_table(table, robot, path, robot.control_period_s)
-        check_sequence([(path, table)], robot)
+        check_sequence([(path, table)], robot, robot.control_period_s)
     kinds = harness_kinds(batch.harness)
     return [
         TrialResult(

@@ -1,6 +1,7 @@
 """The simulation checks of `gaitlab check --simulate`: the table, played in MuJoCo through the
 project's own runtime (`play_on_mujoco`: the Player, PD + gravity compensation), does what it plans.
 
+- `sim_table_accepted` (only when it fails): the runtime refuses the table, which is not played;
 - `sim_no_fall`: no fall and no safety event (count, limit 0);
 - `sim_displacement`: the ground truth displacement within 5 % of the planned one (at least 20 mm,
   for gaits that stay in place) [m];
@@ -142,9 +143,19 @@ def survival_check(table_bytes: bytes, table: JointTable, requirement: SurvivalR
 def simulation_checks(
     robot: Robot, table: JointTable, table_bytes: bytes, requirement: SurvivalRequirement | None = None
 ) -> list[CheckResult]:
-    """Play `table` in MuJoCo (and its perturbed trials when `requirement` is given): the checks."""
+    """Play `table` in MuJoCo (and its perturbed trials when `requirement` is given): the checks.
+    A table the runtime refuses (`runtime.table_validation`) fails `sim_table_accepted`, unplayed."""
     from runtime.sim.playback import play_on_mujoco
+    from runtime.table_validation import check_sequence, validate_table
 
+    name = Path(f"{table.metadata.get('gait')}.table.npz")
+    try:
+        validate_table(table, robot, name, robot.control_period_s)
+        check_sequence([(name, table)], robot, robot.control_period_s)
+    except InputError as error:
+        reasons = "; ".join(f"{p.field}: {p.message}" if p.field else p.message for p in error.problems)
+        end = Where(0.0, 0, str(table.metadata["phases"][0]["name"]), f"the runtime refuses it: {reasons}")
+        return [_result("sim_table_accepted", False, 1.0, 0.0, "count", end, "the runtime accepts the table")]
     checks = playback_checks(table, play_on_mujoco(robot, [table]))
     if requirement is not None:
         checks.append(survival_check(table_bytes, table, requirement))

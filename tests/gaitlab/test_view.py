@@ -152,19 +152,25 @@ def test_gait_recording_has_robot_balance_feet_and_plots(walk_recording: Path, t
         "/phase/log",
         "/phase/current",
         "/plots/margin_m",
+        "/plots/margin_m/required",
         "/plots/alpha",
     }
     for joint in tulip.joint_names:
         expected |= {
             f"/robot/joint_transforms/{joint}",
             f"/plots/joint_angle_deg/{joint}",
+            f"/plots/joint_angle_deg/{joint}/limits",
             f"/plots/joint_velocity_deg_s/{joint}",
+            f"/plots/joint_velocity_deg_s/{joint}/limits",
             f"/plots/gravity_torque_Nm/{joint}",
+            f"/plots/gravity_torque_Nm/{joint}/peak",
+            f"/plots/gravity_torque_Nm/{joint}/continuous",
         }
     links = _linked_links(tulip)
     assert len(links) >= 14  # torso, head, arms, both legs
     expected |= {f"/robot/tulip/visual_geometries/{link}/visual_0" for link in links}
     assert expected <= entities, sorted(expected - entities)
+    assert not [e for e in entities if "collision_geometries" in e]
 
 
 def test_gait_recording_spans_the_gait(walk_recording: Path, walk_analysis) -> None:  # type: ignore[no-untyped-def]
@@ -178,8 +184,11 @@ def test_gait_recording_spans_the_gait(walk_recording: Path, walk_analysis) -> N
         assert _time_range_s(walk_recording, "gait_time", entity) == pytest.approx(
             (0.0, last_sample), abs=1e-9
         )
+    from gaitlab.present.rerun.gait import shown_rows
+
     rows = len(_column(walk_recording, "/robot/joint_transforms/left_knee", "Transform3D:quaternion"))
-    assert rows == len(walk_analysis.trajectory)
+    assert rows == len(shown_rows(GaitScene.of_analysis(walk_analysis)))
+    assert rows < len(walk_analysis.trajectory) / 5  # 100 Hz (and a few more), not 1 kHz
 
 
 def test_link_geometry_and_phase_log(walk_recording: Path, walk_analysis) -> None:  # type: ignore[no-untyped-def]
@@ -364,6 +373,9 @@ def test_playback_recording_has_joints_torques_forces_attitude_and_events(
         "/plots/damping",
         "/events",
         "/robot/base_pose",
+        "/world/com",
+        "/world/footprints/left",
+        "/world/footprints/right",
     }
     for joint in tulip.joint_names:
         expected |= {
@@ -378,7 +390,10 @@ def test_playback_recording_has_joints_torques_forces_attitude_and_events(
     forces = np.array([row for row in _column(out, "/plots/foot_force_N/left", "Scalars:scalars")])
     assert forces.shape[1] == 4 and forces[-1].sum() > 50.0  # standing: the left foot carries weight
     torques = np.array(_column(out, "/plots/torque_Nm/left_knee", "Scalars:scalars"))
-    assert torques.shape[1] == 5  # PD, gravity, sent, ± limit
+    assert torques.shape[1] == 3  # PD, gravity, sent
+    limits = np.array(_column(out, "/plots/torque_Nm/left_knee/limits", "Scalars:scalars"))
+    peak = tulip.limits.torque_Nm[tulip.joint_index("left_knee")]
+    assert np.allclose(limits, [[peak, -peak], [peak, -peak]])  # a line of two samples
     assert np.allclose(torques[:, 0] + torques[:, 1], torques[:, 2], atol=1e-9)
     texts = [row[0] for row in _column(out, "/events", "TextLog:text")]
     levels = [row[0] for row in _column(out, "/events", "TextLog:level")]
@@ -449,3 +464,43 @@ def test_rerun_is_imported_only_by_the_recording_writers() -> None:
         env={**os.environ, "PYTHONPATH": str(REPOSITORY)},
     )
     assert result.stdout.strip() == "False"
+
+
+# ---- what a recording shows: 100 Hz and enough more -------------------------------------------
+def test_shown_rows_keep_steps_and_stay_on_the_curve() -> None:
+    from gaitlab.present.rerun.decimate import display_rows, interpolation_error
+
+    time = np.arange(20001) * 1e-3  # 20 s at 1 kHz
+    sine = 0.05 * np.sin(2 * np.pi * 1.7 * time)  # a closed form with curvature everywhere
+    step = (time >= 7.3005).astype(int)  # a discontinuity off the 10 ms grid
+    rows = display_rows(time, 0.01, [step], [(sine, 1e-4)])
+    assert np.all(np.diff(rows) > 0) and rows[0] == 0 and rows[-1] == len(time) - 1
+    assert set(range(0, len(time), 10)) <= set(rows.tolist())  # every 10 ms slot
+    change = int(np.flatnonzero(np.diff(step))[0])
+    assert {change, change + 1} <= set(rows.tolist())  # both sides of the step
+    assert interpolation_error(time, sine, rows).max() <= 1e-4
+    # straight lines through a sine sampled every h stray by at most A (2π f)² h² / 8 = 7.1e-5 < 1e-4:
+    # the 10 ms grid and the step's two samples suffice
+    assert len(rows) <= 2001 + 2
+    finer = display_rows(time, 0.01, [], [(sine, 1e-5)])
+    assert interpolation_error(time, sine, finer).max() <= 1e-5 and len(finer) > len(rows)
+
+
+def test_recorded_margins_and_angles_follow_the_1khz_gait(walk_recording: Path, walk_analysis) -> None:  # type: ignore[no-untyped-def]
+    """The plotted lines, read back from the file, are within their tolerance of every 1 kHz sample."""
+    from gaitlab.present.rerun.gait import ANGLE_TOLERANCE_DEG, MARGIN_TOLERANCE_M
+
+    scene = GaitScene.of_analysis(walk_analysis)
+    for entity, expected, tolerance in (
+        ("/plots/margin_m", np.column_stack([scene.static_margin_m, scene.zmp_margin_m]), MARGIN_TOLERANCE_M),
+        ("/plots/joint_angle_deg/left_knee", np.degrees(scene.q_rad[:, [3]]), ANGLE_TOLERANCE_DEG),
+    ):
+        values = np.array(_column(walk_recording, entity, "Scalars:scalars"))
+        times = []
+        for chunk in _chunks(walk_recording):
+            if chunk.entity_path == entity and "gait_time" in chunk.timeline_names:
+                times.extend(chunk.to_record_batch().column("gait_time").cast("int64").to_numpy() * 1e-9)
+        assert len(times) == len(values) < len(scene) / 5
+        for k in range(expected.shape[1]):
+            drawn = np.interp(scene.time_s, np.array(times), values[:, k])
+            assert np.abs(drawn - expected[:, k]).max() <= tolerance * (1 + 1e-6), entity
