@@ -4,6 +4,7 @@ helpers that find the worst sample of a series."""
 from __future__ import annotations
 
 import enum
+import math
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -62,9 +63,22 @@ class GaitReport:
 
 
 def report_from_dict(data: dict[str, Any], source: str) -> GaitReport:
-    """The report `GaitReport.to_dict` gave (as a table's metadata carries it)."""
+    """The report `GaitReport.to_dict` gave (as a table's metadata carries it; strict JSON writes a
+    limit that is off, or a value that does not apply, as null: read back as inf)."""
+
+    def number(value: float | None) -> float:
+        return math.inf if value is None else float(value)
+
     results = tuple(
-        CheckResult(**{**c, "status": Status(c["status"]), "where": Where(**c["where"])})
+        CheckResult(
+            **{
+                **c,
+                "status": Status(c["status"]),
+                "where": Where(**c["where"]),
+                "worst": number(c["worst"]),
+                "limit": number(c["limit"]),
+            }
+        )
         for c in data.get("checks", [])
     )
     return GaitReport(str(data.get("gait", "")), source, results)

@@ -7,7 +7,6 @@ survival rate with a 95 % Wilson interval per gait and per perturbation, the tri
 from __future__ import annotations
 
 import argparse
-import json
 import math
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -68,6 +67,7 @@ def run_monte_carlo(args: argparse.Namespace, table_paths: list[Path]) -> int:
     rows = survival(run_trials(executor, batches(tables, perturbations, trials, chunk)))
     print(format_survival(rows, args.trials, perturbations.name, args.seed), end="")
     if getattr(args, "json", None) is not None:
+        from gaitlab import strict_json
         from gaitlab.files import write_atomically
 
         document = [
@@ -81,5 +81,5 @@ def run_monte_carlo(args: argparse.Namespace, table_paths: list[Path]) -> int:
             }
             for r in rows
         ]
-        write_atomically(args.json, (json.dumps(document, indent=1) + "\n").encode())
+        write_atomically(args.json, (strict_json.dumps(document, indent=1) + "\n").encode())
     return EXIT_OK

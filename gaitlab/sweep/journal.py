@@ -2,7 +2,8 @@
 
 Nothing is lost when a driver or a worker dies: what is in the journal is done, what is not is done by
 `--resume`. A line torn by a driver killed mid-write is cut off when the journal is opened again.
-Each variant is recorded once: a record for an index already there is not written again.
+Each variant is recorded once: a record for an index already there is not written again. Records are
+strict JSON: a non-finite value (a check that does not apply) is written as null.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ import os
 from pathlib import Path
 from typing import Any
 
+from gaitlab import strict_json
 from runtime.errors import InputError
 
 Record = dict[str, Any]
@@ -47,7 +49,7 @@ class Journal:
         index = record["index"]
         if index in self.records:
             return False
-        line = (json.dumps(record, sort_keys=True, allow_nan=False) + "\n").encode()
+        line = (strict_json.dumps(record, sort_keys=True) + "\n").encode()
         descriptor = os.open(self.path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
         try:
             os.write(descriptor, line)

@@ -61,11 +61,6 @@ class VariantOutcome:
     table: bytes | None
 
 
-def _finite(value: float) -> float | None:
-    """JSON has no inf or NaN: a non-finite value is recorded as null."""
-    return float(value) if math.isfinite(value) else None
-
-
 def _evaluate(task: VariantTask) -> VariantOutcome:
     import numpy as np
 
@@ -83,13 +78,13 @@ def _evaluate(task: VariantTask) -> VariantOutcome:
     torque = next(r for r in report.results if r.name == "static_torque")
     record: Record = {
         "status": "pass" if report.passed else "fail",
-        "checks": {r.name: _finite(r.worst) for r in report.results},
+        "checks": {r.name: r.worst for r in report.results},
         "failed_checks": [r.name for r in report.results if r.status.value == "fail"],
         "duration_s": gait.duration_s,
         "distance_m": distance,
         "speed_m_s": distance / gait.duration_s,
         "heading_change_deg": math.degrees(displacement.dyaw_rad),
-        "peak_torque_ratio": _finite(torque.worst),
+        "peak_torque_ratio": torque.worst,
         "static_margin_m": float(np.min(analysis.static_margin.margin_m)),
         "zmp_margin_m": float(np.min(analysis.zmp_margin.margin_m)),
         "required_static_margin_m": gait.required_static_margin_m,

@@ -1,10 +1,11 @@
-"""`gaitlab check --simulate`: a retiming with the ZMP-excursion limit off (1 m) passes every check it
+"""`gaitlab check --simulate`: a retiming with the ZMP-excursion limit off (inf) passes every check it
 carries but falls in MuJoCo, and the gate fails it (text, JSON, JUnit); the default retiming passes;
 `--trials` adds the survival over a perturbation set (the minimal harness of the tests)."""
 
 from __future__ import annotations
 
 import json
+import math
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -21,10 +22,10 @@ from tests.gaitlab.test_robustness import write_set
 
 @pytest.fixture(scope="module")
 def retimed(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
-    """step_forward retimed with the default excursion limit (20 mm) and with it off (1 m)."""
+    """step_forward retimed with the default excursion limit (20 mm) and with it off (inf)."""
     out = tmp_path_factory.mktemp("retimed")
     paths = {}
-    for label, excursion in (("default", None), ("unlimited", 1.0)):
+    for label, excursion in (("default", None), ("unlimited", math.inf)):
         result = retime_gait(load_gait(STEP_FORWARD), zmp_excursion_m=excursion)
         assert result.table is not None, result.message
         paths[label] = out / label / f"step_forward_retimed{SUFFIX}"
