@@ -2,13 +2,15 @@
 
 trajectory (eq. 2) → CLIK joint angles → per sample: CoM, swing sole and its corners, gravity
 torques G_L and G_R, α, τ_g = α G_R + (1 − α) G_L, static margin, ZMP from full dynamics and its
-margin. Per-sample quantities come from compiled CasADi functions evaluated in batches.
+margin. Per-sample quantities come from compiled CasADi functions evaluated in batches. A dynamic
+gait's plan is corrected for the full dynamics first (`gaitlab.dynamic.analysis`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
@@ -18,11 +20,16 @@ from gaitlab.ik import SIDES_BY_FLAG, Clik, IkSolution
 from gaitlab.model.compiled import CompiledBatch
 from gaitlab.model.per_robot import per_robot
 from gaitlab.model.stability import MarginSamples, SupportPolygon, margins, phase_polygons
-from gaitlab.model.zmp import zmp_model
+from gaitlab.model.zmp import ZmpSamples, zmp_model
 from gaitlab.phases.gait import Gait
 from gaitlab.phases.load import gait_robot
+from gaitlab.phases.schema import Stability
 from gaitlab.phases.trajectory import DEFAULT_RATE_HZ, Trajectory, sample
 from runtime.robot.model import Robot
+
+if TYPE_CHECKING:
+    from gaitlab.contact import PlannedContact
+    from gaitlab.dynamic.analysis import DynamicAnalysis
 
 NO_ZMP_M = 1e3
 """Where a sample without a ZMP (f_z ≤ 0) is placed for its margin [m]: far outside any polygon."""
@@ -65,7 +72,12 @@ class Analyser:
         return functions
 
     def analyse(self, gait: Gait, rate_hz: float = DEFAULT_RATE_HZ) -> GaitAnalysis:
-        """Sample the gait, run the CLIK, and analyse the joint trajectory it gives."""
+        """Sample the gait, run the CLIK, and analyse the joint trajectory it gives (a dynamic gait: its
+        plan corrected for the full dynamics first, `gaitlab.dynamic.analysis`)."""
+        if gait.stability is Stability.DYNAMIC:
+            from gaitlab.dynamic.analysis import analyse_dynamic
+
+            return analyse_dynamic(self, gait, rate_hz)
         trajectory = sample(gait, rate_hz)
         ik = self.clik.solve(
             trajectory,
@@ -76,9 +88,15 @@ class Analyser:
         return self.analyse_joints(gait, trajectory, ik, np.gradient(ik.qd_rad_s, 1.0 / rate_hz, axis=0))
 
     def analyse_joints(
-        self, gait: Gait, trajectory: Trajectory, ik: IkSolution, qdd_rad_s2: np.ndarray
+        self,
+        gait: Gait,
+        trajectory: Trajectory,
+        ik: IkSolution,
+        qdd_rad_s2: np.ndarray,
+        zmp: ZmpSamples | None = None,
     ) -> GaitAnalysis:
-        """Everything per sample for a joint trajectory (the CLIK's, or a retimed one) along `trajectory`."""
+        """Everything per sample for a joint trajectory (the CLIK's, or a retimed one) along `trajectory`;
+        `zmp`, the full-dynamics ZMP and contact wrench of that motion, when the caller has it already."""
         n = len(trajectory)
         q_leg, q_other = self.legs.split(ik.q_rad)
         com = np.empty((n, 3))
@@ -100,7 +118,8 @@ class Analyser:
         distance_right = np.where(trajectory.stance_is_left, distance_swing, distance_stance)
         alpha = right_support_weight(distance_left, distance_right)
         tau_gravity = gravity_blend(alpha[:, None], gravity["right"], gravity["left"])
-        zmp = self.zmp.zmp_in_stance(ik.q_rad, ik.qd_rad_s, qdd_rad_s2, trajectory.stance_is_left)
+        if zmp is None:
+            zmp = self.zmp.evaluate(ik.q_rad, ik.qd_rad_s, qdd_rad_s2, trajectory.stance_is_left)
         polygons = phase_polygons(gait, self.robot)
         return GaitAnalysis(
             gait=gait,
@@ -116,11 +135,15 @@ class Analyser:
             alpha=alpha,
             tau_gravity_Nm=tau_gravity,
             qdd_rad_s2=qdd_rad_s2,
-            position_zmp_in_stance_m=zmp,
+            position_zmp_in_stance_m=zmp.position_zmp_in_stance,
+            force_contact_in_stance_N=zmp.force_contact_in_stance,
+            moment_contact_about_stance_origin_Nm=zmp.moment_contact_about_stance_origin,
             polygons=polygons,
             static_margin=margins(com[:, :2], trajectory.phase_index, polygons),
             # no ZMP (the ground would have to pull, NaN) counts as far outside the polygon
-            zmp_margin=margins(np.nan_to_num(zmp, nan=NO_ZMP_M), trajectory.phase_index, polygons),
+            zmp_margin=margins(
+                np.nan_to_num(zmp.position_zmp_in_stance, nan=NO_ZMP_M), trajectory.phase_index, polygons
+            ),
         )
 
 
@@ -142,9 +165,18 @@ class GaitAnalysis:
     tau_gravity_Nm: np.ndarray
     qdd_rad_s2: np.ndarray
     position_zmp_in_stance_m: np.ndarray
+    force_contact_in_stance_N: np.ndarray
+    """(n, 3) the ground's whole force on the robot [N]."""
+    moment_contact_about_stance_origin_Nm: np.ndarray
+    """(n, 3) its moment about the stance sole origin [N·m]."""
     polygons: list[SupportPolygon]
     static_margin: MarginSamples
     zmp_margin: MarginSamples
+    contact: PlannedContact | None = None
+    """Torques and per-sole contact, when computed with the analysis (a dynamic gait's); else
+    `gaitlab.contact.planned_contact` computes them."""
+    dynamics: DynamicAnalysis | None = None
+    """What the checks of a dynamic gait need besides (None for a static gait)."""
 
     def to_world(self, points_in_stance: np.ndarray) -> np.ndarray:
         """(n, 2 or 3) points in each sample's stance frame → world frame (same width)."""

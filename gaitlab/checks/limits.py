@@ -1,4 +1,4 @@
-"""Joint limit checks: positions, speeds, and the static (gravity) torque against the motors."""
+"""Joint limit checks: positions and speeds, and (static gaits) the gravity torque against the motors."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from gaitlab.checks.result import CheckResult, Status, ratio_at_most_one, where
 
 
 def limit_checks(analysis: GaitAnalysis, required_margin_m: float) -> list[CheckResult]:
-    """`joint_position_limits`, `joint_velocity_limits` and `static_torque`."""
+    """`joint_position_limits` and `joint_velocity_limits`."""
     robot, ik = analysis.robot, analysis.ik
     room = np.minimum(ik.q_rad - robot.limits.lower_rad, robot.limits.upper_rad - ik.q_rad)
     row, column = np.unravel_index(int(np.argmin(np.where(np.isnan(room), -np.inf, room))), room.shape)
@@ -32,12 +32,19 @@ def limit_checks(analysis: GaitAnalysis, required_margin_m: float) -> list[Check
             "rad/s",
             "|q̇| / speed limit",
         ),
+    ]
+
+
+def static_torque_checks(analysis: GaitAnalysis, required_margin_m: float) -> list[CheckResult]:
+    """`static_torque`: |τ_g| within the motor limits (a static gait; a dynamic one checks its inverse
+    dynamics, `gaitlab.checks.dynamic`)."""
+    return [
         ratio_at_most_one(
             analysis,
             "static_torque",
             analysis.tau_gravity_Nm,
-            robot.limits.torque_Nm,
+            analysis.robot.limits.torque_Nm,
             "N·m",
             "|τ_g| / motor torque limit",
-        ),
+        )
     ]

@@ -11,7 +11,7 @@ from gaitlab.checks.result import CheckResult, at_least
 
 def stability_checks(analysis: GaitAnalysis, required_margin_m: float) -> list[CheckResult]:
     """`static_margin` (at least the required margin) and `zmp_margin` (at least 0)."""
-    static, zmp = analysis.static_margin, analysis.zmp_margin
+    static = analysis.static_margin
     return [
         at_least(
             analysis,
@@ -22,13 +22,19 @@ def stability_checks(analysis: GaitAnalysis, required_margin_m: float) -> list[C
             "CoM ground projection inside the support polygon",
             f"edge {static.edge_index[int(np.argmin(static.margin_m))]}",
         ),
-        at_least(
-            analysis,
-            "zmp_margin",
-            zmp.margin_m,
-            0.0,
-            "m",
-            "ZMP (full dynamics) inside the support polygon",
-            f"edge {zmp.edge_index[int(np.argmin(zmp.margin_m))]}",
-        ),
+        zmp_margin_check(analysis, 0.0),
     ]
+
+
+def zmp_margin_check(analysis: GaitAnalysis, required_m: float) -> CheckResult:
+    """`zmp_margin`: the full-dynamics ZMP inside the support polygon by `required_m` at every sample."""
+    zmp = analysis.zmp_margin
+    return at_least(
+        analysis,
+        "zmp_margin",
+        zmp.margin_m,
+        required_m,
+        "m",
+        "ZMP (full dynamics) inside the support polygon",
+        f"edge {zmp.edge_index[int(np.argmin(zmp.margin_m))]}",
+    )

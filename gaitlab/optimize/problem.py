@@ -212,6 +212,10 @@ def optimize_phase_file(path: Path, repair: bool = False) -> OptimizeResult:
     """
     document = load_yaml(path)
     spec = validate(PhaseFile, document)
+    if spec.optimize is not None and spec.optimize.objective.max_speed > 0 and not repair:
+        from gaitlab.optimize.speed import optimize_speed
+
+        return optimize_speed(path, spec, document)
     variables = free_variables(spec, document)
     gait = gait_from_spec(spec, document, check=False)
     robot = gait_robot(gait)

@@ -101,21 +101,31 @@ def free_variables(spec: PhaseFile, document: YamlDocument) -> list[FreeVariable
                     )
                 ]
             )
-        value = value_at(spec, path)
-        if not isinstance(value, int | float) or isinstance(value, bool):
-            raise InputError(
-                [document.problem(where, f"set '{name}' explicitly in the file to free it (found {value!r})")]
-            )
-        if not lower < upper or not lower <= value <= upper:
-            raise InputError(
-                [
-                    document.problem(
-                        where, f"bounds [{lower}, {upper}] must be increasing and contain the value {value}"
-                    )
-                ]
-            )
-        found.append(FreeVariable(path, float(lower), float(upper), float(value)))
+        found.append(free_variable(spec, document, name, lower, upper))
     return found
+
+
+def free_variable(
+    spec: PhaseFile, document: YamlDocument, name: str, lower: float, upper: float
+) -> FreeVariable:
+    """The free variable `name` (a dotted path) with bounds, refused unless the file sets it explicitly
+    and its value lies inside the bounds."""
+    where = ("optimize", "free", name)
+    path = tuple(name.split("."))
+    value = value_at(spec, path)
+    if not isinstance(value, int | float) or isinstance(value, bool):
+        raise InputError(
+            [document.problem(where, f"set '{name}' explicitly in the file to free it (found {value!r})")]
+        )
+    if not lower < upper or not lower <= value <= upper:
+        raise InputError(
+            [
+                document.problem(
+                    where, f"bounds [{lower}, {upper}] must be increasing and contain the value {value}"
+                )
+            ]
+        )
+    return FreeVariable(path, float(lower), float(upper), float(value))
 
 
 @dataclass(frozen=True)

@@ -72,7 +72,7 @@ def _torso(pitch_deg: float, yaw_rad: float) -> np.ndarray:
 def compose_walk(variables: WalkVariables, standing_right: Posture, standing_width_m: float) -> list[Draft]:
     """Phases of a walk, turn or side step. `standing_right`: the standing posture in the right sole frame."""
     origin: FieldPath = ("walk",)
-    durations = variables.durations_s
+    durations = variables.durations()
     width = standing_width_m if variables.step_width_m is None else variables.step_width_m
     swing = _first_swing(variables)
     stance = swing.other

@@ -23,13 +23,24 @@ def _numbers(values: np.ndarray) -> str:
 
 def expand_to_yaml(gait: Gait) -> str:
     """A phase file with only explicit phases; every number written so that it reads back exactly."""
+    if gait.dynamic is None:
+        stability = [f"required_static_margin_m: {gait.required_static_margin_m!r}"]
+    else:
+        settings = gait.dynamic
+        stability = [
+            "stability: dynamic",
+            f"dynamic: {{zmp_margin_m: {settings.zmp_margin_m!r}, zmp_shift_m: {settings.zmp_shift_m!r}, "
+            f"com_bounce_m: {settings.com_bounce_m!r}, com_bounce_phase: {settings.com_bounce_phase!r}, "
+            f"max_torque_fraction: {settings.max_torque_fraction!r}}}",
+            "# The CoM's horizontal path is planned: the x and y of com_in_stance_m below are not used.",
+        ]
     lines = [
         SCHEMA_MODELINE,
         f"# Expanded from {gait.source.name} by gaitlab {__version__}.",
         f"robot: {gait.robot_name}",
         f"name: {json.dumps(gait.name)}",
         f"description: {json.dumps(gait.description)}",
-        f"required_static_margin_m: {gait.required_static_margin_m!r}",
+        *stability,
         f"ik_gains: {{position_per_s: {gait.ik_gains.position_per_s!r}, orientation_per_s: {gait.ik_gains.orientation_per_s!r}}}",
         "phases:",
     ]

@@ -4,11 +4,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING, Protocol
 
 from gaitlab.phases.posture import Posture
-from gaitlab.phases.schema import IkGains, PhaseKind
+from gaitlab.phases.schema import DynamicSettings, IkGains, PhaseKind, Stability
 from runtime.config import FieldPath
 from runtime.robot.side import Side
+
+if TYPE_CHECKING:
+    from gaitlab.phases.trajectory import Trajectory
 
 
 @dataclass(frozen=True)
@@ -29,6 +33,14 @@ class Phase:
         return side is self.stance or self.kind.both_feet_down
 
 
+class Motion(Protocol):
+    """A planned motion that replaces eq. (2) between the phases' postures (a dynamic gait's plan)."""
+
+    def sample(self, gait: Gait, rate_hz: float) -> Trajectory:
+        """The gait's trajectory at `rate_hz` [Hz]."""
+        ...
+
+
 @dataclass(frozen=True)
 class Gait:
     """A phase file resolved against its robot."""
@@ -41,6 +53,11 @@ class Gait:
     required_static_margin_m: float
     ik_gains: IkGains
     source_sha256: str
+    stability: Stability = Stability.STATIC
+    dynamic: DynamicSettings | None = None
+    """Planning settings of a dynamic gait (defaults filled in)."""
+    motion: Motion | None = None
+    """The planned motion of a dynamic gait; None samples eq. (2) between the phase postures."""
 
     @property
     def duration_s(self) -> float:

@@ -20,7 +20,7 @@ from gaitlab.phases.compose import Draft, compose_kick, compose_walk
 from gaitlab.phases.gait import Gait, Phase
 from gaitlab.phases.posture import COM, SWING, SWING_RPY, TORSO_RPY, Posture
 from gaitlab.phases.reach import SLACK_M, LegReach
-from gaitlab.phases.schema import IkGains, Override, PhaseFile, PostureFields
+from gaitlab.phases.schema import DynamicSettings, IkGains, Override, PhaseFile, PostureFields, Stability
 from gaitlab.phases.standing import standing_posture, standing_width_m
 from gaitlab.phases.trajectory import phase_start_times_s, sample, stance_poses_in_world
 from runtime import resources
@@ -34,6 +34,9 @@ GROUND_TOLERANCE_M = 1e-6
 FLAT_TOLERANCE_RAD = 1e-6
 MAX_GAIT_S = 3600.0
 """Longest gait accepted [s]; longer ones are refused before any sampling (memory grows with duration)."""
+DYNAMIC_IK_GAINS = IkGains(position_per_s=200.0, orientation_per_s=200.0)
+"""CLIK gains of a dynamic gait unless its file sets them: at the default 50/s its fast swings leave
+0.11 mm of CLIK error, more than the 0.1 mm `gaitlab check` allows (200/s: 0.03 mm)."""
 CHECK_RATE_HZ = 100.0
 """Sampling rate of the load-time geometric checks [Hz]."""
 
@@ -115,7 +118,8 @@ def _mirrored(phase: Phase) -> Phase:
     return replace(phase, stance=phase.stance.other, start=phase.start.mirrored(), end=phase.end.mirrored())
 
 
-def _label(index: int, phase: Phase) -> str:
+def phase_label(index: int, phase: Phase) -> str:
+    """How problems name a phase: index, name, kind and stance."""
     return f"phase {index} '{phase.name}' ({phase.kind.value}, stance {phase.stance.value})"
 
 
@@ -148,7 +152,7 @@ def _phase_problems(gait: Gait, document: YamlDocument) -> list[Problem]:
             problems.append(
                 document.problem(
                     phase.origin,
-                    f"{_label(i, phase)}: the new stance foot ({phase.stance.value}) is {_foot_state(previous.end)} "
+                    f"{phase_label(i, phase)}: the new stance foot ({phase.stance.value}) is {_foot_state(previous.end)} "
                     f"when phase {i - 1} ends; land it flat before standing on it",
                 )
             )
@@ -162,14 +166,14 @@ def _phase_problems(gait: Gait, document: YamlDocument) -> list[Problem]:
             problems.append(
                 document.problem(
                     phase.origin,
-                    f"{_label(i, phase)}: both feet are on the ground, so the other foot must not move",
+                    f"{phase_label(i, phase)}: both feet are on the ground, so the other foot must not move",
                 )
             )
         elif not _on_ground(phase.end):
             problems.append(
                 document.problem(
                     phase.origin,
-                    f"{_label(i, phase)}: both feet must be flat on the ground, but the {phase.stance.other.value} foot "
+                    f"{phase_label(i, phase)}: both feet must be flat on the ground, but the {phase.stance.other.value} foot "
                     f"is {_foot_state(phase.end)}",
                 )
             )
@@ -211,7 +215,7 @@ def _trajectory_problems(gait: Gait, robot: Robot, document: YamlDocument) -> li
             problems.append(
                 document.problem(
                     phase.origin,
-                    f"{_label(int(phase_index), phase)} at t = {samples['time_s'][k]:.2f} s: {text}",
+                    f"{phase_label(int(phase_index), phase)} at t = {samples['time_s'][k]:.2f} s: {text}",
                 )
             )
 
@@ -275,6 +279,7 @@ def gait_from_spec(spec: PhaseFile, document: YamlDocument, check: bool = True) 
             ]
         )
     robot = _robot(spec.robot)
+    dynamic = _dynamic_settings(spec, robot, document)
     standing_right = standing_posture(robot, Side.RIGHT)
     width = standing_width_m(robot)
     drafts: list[Draft] = []
@@ -302,8 +307,10 @@ def gait_from_spec(spec: PhaseFile, document: YamlDocument, check: bool = True) 
             if spec.required_static_margin_m is None
             else spec.required_static_margin_m
         ),
-        ik_gains=spec.ik_gains or IkGains(),
+        ik_gains=spec.ik_gains or (IkGains() if dynamic is None else DYNAMIC_IK_GAINS),
         source_sha256=hashlib.sha256(path.read_bytes()).hexdigest(),
+        stability=spec.stability,
+        dynamic=dynamic,
     )
     if gait.duration_s > MAX_GAIT_S:
         raise InputError(
@@ -314,14 +321,41 @@ def gait_from_spec(spec: PhaseFile, document: YamlDocument, check: bool = True) 
                 )
             ]
         )
+    if check:
+        problems = _phase_problems(gait, document)
+        if problems:
+            raise InputError(problems)
+    if dynamic is not None:
+        from gaitlab.dynamic.load import plan_gait
+
+        gait = plan_gait(gait, robot, document)
     if not check:
         return gait
-    problems = _phase_problems(gait, document)
-    if not problems:
-        problems = _trajectory_problems(gait, robot, document)
+    problems = _trajectory_problems(gait, robot, document)
     if problems:
         raise InputError(problems)
     return gait
+
+
+def _dynamic_settings(spec: PhaseFile, robot: Robot, document: YamlDocument) -> DynamicSettings | None:
+    """The `dynamic:` block of a dynamic gait with its defaults filled in (None for a static gait)."""
+    if spec.stability is Stability.STATIC:
+        if spec.dynamic is not None:
+            raise InputError([document.problem(("dynamic",), "planning settings need `stability: dynamic`")])
+        return None
+    if spec.required_static_margin_m is not None:
+        raise InputError(
+            [
+                document.problem(
+                    ("required_static_margin_m",),
+                    "a dynamic gait keeps a ZMP margin, not a static one: give dynamic.zmp_margin_m",
+                )
+            ]
+        )
+    settings = spec.dynamic or DynamicSettings()
+    if settings.zmp_margin_m is None:
+        settings = settings.model_copy(update={"zmp_margin_m": robot.description.required_static_margin_m})
+    return settings
 
 
 def gait_robot(gait: Gait) -> Robot:

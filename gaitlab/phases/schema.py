@@ -10,7 +10,7 @@ from __future__ import annotations
 import enum
 from typing import Annotated
 
-from pydantic import BeforeValidator, Field, StrictBool, StrictInt
+from pydantic import BeforeValidator, Field, StrictBool, StrictInt, model_validator
 
 from runtime.config import Real, StrictModel
 from runtime.robot.side import Side
@@ -32,6 +32,15 @@ def _phase_reference(value: object) -> object:
 
 
 PhaseReference = Annotated[int | str, BeforeValidator(_phase_reference)]
+
+
+class Stability(enum.StrEnum):
+    """How a gait keeps its balance."""
+
+    STATIC = "static"
+    """The paper's method: the CoM's ground projection stays inside the support polygon."""
+    DYNAMIC = "dynamic"
+    """The ZMP stays inside the support polygon; the toolchain plans the CoM (docs/phase-files.md)."""
 
 
 class PhaseKind(enum.StrEnum):
@@ -134,6 +143,34 @@ class WalkVariables(CentreOfMass):
         default=None, description="Foot that swings first (default: toward the travel or turn, else left)."
     )
     durations_s: WalkDurations = Field(default_factory=WalkDurations)
+    step_period_s: Annotated[Real, Field(gt=0, le=60)] | None = Field(
+        default=None,
+        description="One swing plus one transfer [s]; with `double_support_fraction`, replaces "
+        "`durations_s.single_support` and `durations_s.double_support`.",
+    )
+    double_support_fraction: Annotated[Real, Field(gt=0, lt=1)] | None = Field(
+        default=None, description="Share of `step_period_s` with both feet on the ground."
+    )
+
+    @model_validator(mode="after")
+    def _one_timing(self) -> WalkVariables:
+        if (self.step_period_s is None) != (self.double_support_fraction is None):
+            raise ValueError("give step_period_s and double_support_fraction together")
+        given = self.durations_s.model_fields_set & {"single_support", "double_support"}
+        if self.step_period_s is not None and given:
+            raise ValueError(
+                f"durations_s.{sorted(given)[0]} and step_period_s both set the step timing; give one of them"
+            )
+        return self
+
+    def durations(self) -> WalkDurations:
+        """The phase durations, with `step_period_s` and `double_support_fraction` applied."""
+        if self.step_period_s is None or self.double_support_fraction is None:
+            return self.durations_s
+        double = self.step_period_s * self.double_support_fraction
+        return self.durations_s.model_copy(
+            update={"single_support": self.step_period_s - double, "double_support": double}
+        )
 
 
 class KickDurations(StrictModel):
@@ -185,6 +222,11 @@ class Objective(StrictModel):
     min_peak_torque: Annotated[Real, Field(ge=0)] = Field(
         default=0.0, description="Weight on the peak static torque as a fraction of the motor limit."
     )
+    max_speed: Annotated[Real, Field(ge=0)] = Field(
+        default=0.0,
+        description="Maximise the mean speed (net distance over the whole duration) under every check; "
+        "on its own (the other weights 0). Frees step_length_m, step_period_s, double_support_fraction.",
+    )
 
 
 class OptimizeSpec(StrictModel):
@@ -194,6 +236,35 @@ class OptimizeSpec(StrictModel):
         description="Variable (dotted path such as `walk.com_height_m` or `walk.durations_s.single_support`) → [lower, upper]."
     )
     objective: Objective = Field(default_factory=lambda: Objective(max_margin=1.0))
+
+
+class DynamicSettings(StrictModel):
+    """How a dynamic gait is planned and what it must keep (docs/phase-files.md, "Dynamic gaits")."""
+
+    zmp_margin_m: Annotated[Real, Field(ge=0, le=0.1)] | None = Field(
+        default=None,
+        description="The ZMP of the final joint motion keeps this far inside every support polygon [m] "
+        "(default: the robot's required_static_margin_m).",
+    )
+    zmp_shift_m: Annotated[Real, Field(ge=0, le=0.1)] = Field(
+        default=0.0,
+        description="In single support the ZMP reference rolls from this far behind the sole centre to "
+        "this far ahead of it, along the direction of travel [m].",
+    )
+    com_bounce_m: Annotated[Real, Field(ge=0, le=0.05)] = Field(
+        default=0.0,
+        description="Peak-to-peak rise and fall of the CoM once per step [m]; straightens the stance knee "
+        "at mid-stance (faded in over the first two swings and out over the last two).",
+    )
+    com_bounce_phase: Annotated[Real, Field(ge=-0.5, le=0.5)] = Field(
+        default=0.0,
+        description="Fraction of a step by which the CoM's highest point follows the middle of single support.",
+    )
+    max_torque_fraction: Annotated[Real, Field(gt=0, le=1)] = Field(
+        default=0.9,
+        description="Largest joint torque of the inverse dynamics (with gearbox friction) as a fraction "
+        "of the motor limit; the rest is left to the PD for what the plan does not foresee.",
+    )
 
 
 class PhaseFile(StrictModel):
@@ -207,6 +278,14 @@ class PhaseFile(StrictModel):
         default=None, description="Static stability margin the gait must keep [m] (default: the robot's)."
     )
     ik_gains: IkGains | None = None
+    stability: Stability = Field(
+        default=Stability.STATIC,
+        description="static: the paper's method, the CoM over the support polygon; dynamic: footsteps "
+        "given, the CoM planned from a ZMP reference.",
+    )
+    dynamic: DynamicSettings | None = Field(
+        default=None, description="Planning settings of a dynamic gait (only with `stability: dynamic`)."
+    )
     walk: WalkVariables | None = None
     kick: KickVariables | None = None
     overrides: list[Override] = Field(default_factory=list)

@@ -73,7 +73,15 @@ def stance_poses_in_world(phases: tuple[Phase, ...]) -> list[np.ndarray]:
 
 
 def sample(gait: Gait, rate_hz: float = DEFAULT_RATE_HZ) -> Trajectory:
-    """Sample a gait at `rate_hz` from t = 0 to the last sample period within its duration."""
+    """Sample a gait at `rate_hz` from t = 0 to the last sample period within its duration: its
+    planned motion (a dynamic gait, `gaitlab.dynamic`), else eq. (2) between the phase postures."""
+    if gait.motion is not None:
+        return gait.motion.sample(gait, rate_hz)
+    return sample_phases(gait, rate_hz)
+
+
+def sample_phases(gait: Gait, rate_hz: float = DEFAULT_RATE_HZ) -> Trajectory:
+    """Eq. (2) between the phase postures at `rate_hz` from t = 0 to the last sample period within its duration."""
     starts = phase_start_times_s(gait)
     count = int(np.floor(gait.duration_s * rate_hz + 1e-9)) + 1
     time = np.arange(count) / rate_hz

@@ -86,3 +86,6 @@ standing_posture_deg:
   right_ankle_pitch: -15
 
 required_static_margin_m: 0.01
+
+# Friction a dynamic gait may rely on (README.md, "Ground contact"): below the simulated floor's 1.0.
+ground_friction_coefficient: 0.6

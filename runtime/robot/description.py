@@ -111,6 +111,11 @@ class RobotDescription(StrictModel):
     required_static_margin_m: NonNegativeReal = Field(
         default=0.01, description="Default static stability margin a gait must keep [m]."
     )
+    ground_friction_coefficient: PositiveReal = Field(
+        default=0.6,
+        description="Coulomb friction coefficient μ between the soles and the ground that dynamic gaits "
+        "may rely on: the tangential contact force stays within μ times the normal force.",
+    )
 
 
 def torque_limit_Nm(joint: Joint, motor: Motor) -> float:

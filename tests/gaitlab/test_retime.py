@@ -75,7 +75,11 @@ class PinocchioTorque:
         self.sole = {side: self.model.getFrameId(robot.sole_frame(side)) for side in SIDES}
         self.fixed_sole = {side: self.fixed.getFrameId(robot.sole_frame(side)) for side in SIDES}
 
-    def __call__(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, root: Side) -> np.ndarray:
+    def motion(
+        self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, root: Side
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(configuration, v, a, the root sole's LOCAL Jacobian) of the floating-base model with sole
+        `root` as the world frame, at rest; `data` holds this motion's kinematics afterwards."""
         model, data, robot = self.model, self.data, self.robot
         pin.framesForwardKinematics(self.fixed, self.fixed_data, robot.to_pinocchio(q))
         sole_in_base = self.fixed_data.oMf[self.fixed_sole[root]]
@@ -87,9 +91,23 @@ class PinocchioTorque:
         pin.forwardKinematics(model, data, state, v, a)
         drift = pin.getFrameAcceleration(model, data, self.sole[root], pin.LOCAL).vector
         a[:6] = -np.linalg.solve(jacobian[:, :6], drift)
-        tau = pin.rnea(model, data, state, v, a)
+        return state, v, a, jacobian
+
+    def joint_torques(
+        self, motion: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray], external: list | None = None
+    ) -> np.ndarray:
+        """Joint torques of `motion` (from `motion()`), the root sole's wrench eliminated from the base
+        rows; `external`: pinocchio forces on the joints (LOCAL), as `pin.rnea` takes them."""
+        state, v, a, jacobian = motion
+        if external is None:
+            tau = pin.rnea(self.model, self.data, state, v, a)
+        else:
+            tau = pin.rnea(self.model, self.data, state, v, a, external)
         contact = np.linalg.solve(jacobian[:, :6].T, tau[:6])
         return np.asarray((tau - jacobian.T @ contact)[self.columns])
+
+    def __call__(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, root: Side) -> np.ndarray:
+        return self.joint_torques(self.motion(q, qd, qdd, root))
 
 
 def _table_motion(table: JointTable) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -1,0 +1,135 @@
+"""A dynamic gait's plan corrected for the full multibody dynamics, and what its checks and table need.
+
+The pendulum model of `gaitlab.dynamic.lipm` leaves out the swinging legs and the turning torso; on
+TULip their rate of angular momentum moves the ZMP by up to ~80 mm at 0.4 s swings. The correction
+(the "dynamics filter" of Kajita et al. 2003): run the CLIK on the planned motion, take the ZMP of
+the final joint motion from the full dynamics (`gaitlab.zmp`), and plan again with the model's ZMP
+aimed at reference − e and every polygon edge holding for the corrected ZMP, where
+e = ZMP(full dynamics) − ZMP(model) of the joint motion, averaged over each grid interval. The model
+error e depends on the CoM changes a round makes (the first correction moves it by ~25 mm on the
+fast walk), but the rounds contract by a near-constant ratio, so the update is over-relaxed by the
+measured ratio: two or three rounds settle e to `CORRECTION_TOLERANCE_M` (at most
+`MAX_CORRECTION_ROUNDS`). The checks then judge the last round's joint motion.
+
+Joint torques (for the torque check and the table's feed-forward): `gaitlab.contact`, the inverse
+dynamics with the contact wrench split physically between the soles in double support. Gearbox
+friction counts in the torque ratio.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from gaitlab.analysis import Analyser, GaitAnalysis
+from gaitlab.contact import planned_contact
+from gaitlab.dynamic.plan import PlannedMotion
+from gaitlab.ik import IkSolution
+from gaitlab.model.dynamics import motor_torque_ratio
+from gaitlab.phases.gait import Gait
+from gaitlab.phases.trajectory import Trajectory
+
+MAX_CORRECTION_ROUNDS = 6
+CORRECTION_TOLERANCE_M = 1e-3
+"""Rounds stop once the model-error estimate e of the current plan differs from the e it was made
+with by less than this anywhere [m]: the ZMP then follows its reference to about this."""
+ZMP_STRIDE = 5
+"""The correction rounds evaluate the full-dynamics ZMP at every 5th sample (200 Hz at 1 kHz, 2 per
+planning interval): the error estimate is an interval mean, and the ZMP is the costliest per sample."""
+MAX_RATIO = 0.5
+"""Bound on the estimated contraction ratio |ρ| of the rounds (β = 1 / (1 − ρ) ∈ [0.67, 2])."""
+
+
+@dataclass(frozen=True)
+class DynamicAnalysis:
+    """What the checks of a dynamic gait need of its final joint motion (robot joint order)."""
+
+    torque_ratio: np.ndarray
+    """(n, nq) (|τ + d q̇| + f_c) / τ_max: inverse dynamics with gearbox friction, against the motor limit."""
+    position_com_in_world_m: np.ndarray
+    velocity_com_in_world_m_s: np.ndarray
+    correction_rounds: int
+    correction_change_m: float
+    """How much the last round changed the model-error estimate [m]."""
+
+
+def _per_interval(time_s: np.ndarray, values: np.ndarray, knots_s: np.ndarray) -> np.ndarray:
+    """(N + 1, 2) knot values: the mean of `values` over the half-intervals around each knot."""
+    edges = np.r_[knots_s[0], (knots_s[1:] + knots_s[:-1]) / 2, knots_s[-1] + 1e-9]
+    bins = np.clip(np.searchsorted(edges, time_s, side="right") - 1, 0, len(knots_s) - 1)
+    counts = np.bincount(bins, minlength=len(knots_s)).astype(float)
+    out = np.empty((len(knots_s), values.shape[1]))
+    for axis in range(values.shape[1]):
+        sums = np.bincount(bins, values[:, axis], minlength=len(knots_s))
+        out[:, axis] = np.where(
+            counts > 0, sums / np.maximum(counts, 1), np.interp(knots_s, time_s, values[:, axis])
+        )
+    return out
+
+
+def _joint_motion(analyser: Analyser, gait: Gait, trajectory: Trajectory) -> tuple[np.ndarray, IkSolution]:
+    """(q̈, CLIK solution) of a trajectory."""
+    ik = analyser.clik.solve(
+        trajectory,
+        analyser.robot.q_standing_rad,
+        gait.ik_gains.position_per_s,
+        gait.ik_gains.orientation_per_s,
+    )
+    return np.gradient(ik.qd_rad_s, 1.0 / trajectory.rate_hz, axis=0), ik
+
+
+def _model_error(
+    analyser: Analyser, motion: PlannedMotion, trajectory: Trajectory, ik: IkSolution, qdd: np.ndarray
+) -> np.ndarray:
+    """(N + 1, 2) full-dynamics ZMP − model ZMP of the joint motion, mean per planning interval [m]."""
+    rows = np.arange(0, len(trajectory), ZMP_STRIDE)
+    zmp = analyser.zmp.zmp_in_stance(
+        ik.q_rad[rows], ik.qd_rad_s[rows], qdd[rows], trajectory.stance_is_left[rows]
+    )
+    pose = trajectory.transform_stance_to_world[rows]
+    world = np.einsum("nij,nj->ni", pose[:, :2, :2], np.nan_to_num(zmp)) + pose[:, :2, 3]
+    time = trajectory.time_s[rows]
+    return _per_interval(time, world - motion.model_zmp_xy_m(time), motion.grid.time_s)
+
+
+def analyse_dynamic(analyser: Analyser, gait: Gait, rate_hz: float) -> GaitAnalysis:
+    """Correct the gait's planned motion for the full dynamics and analyse the result (module docstring)."""
+    if not isinstance(gait.motion, PlannedMotion) or gait.dynamic is None:
+        raise ValueError("analyse_dynamic needs a gait planned by gaitlab.dynamic")
+    robot = analyser.robot
+    motion: PlannedMotion = gait.motion
+    correction = motion.correction_xy_m
+    previous: np.ndarray | None = None
+    rounds = 0
+    while True:
+        trajectory = motion.sample(gait, rate_hz)
+        qdd, ik = _joint_motion(analyser, gait, trajectory)
+        step = _model_error(analyser, motion, trajectory, ik, qdd) - correction
+        change = float(np.abs(step).max())
+        if rounds == MAX_CORRECTION_ROUNDS or change < CORRECTION_TOLERANCE_M:
+            break
+        # e ← e + β (F(e) − e). The rounds contract by a near-constant ratio ρ, negative: the
+        # corrected plan overshoots (ρ ≈ −0.24 on the fast walk, −0.17 on the turn). The secant
+        # estimate of ρ from the last two steps gives β = 1 / (1 − ρ), which lands on the fixed point.
+        ratio = 0.0 if previous is None else float(np.vdot(step, previous) / np.vdot(previous, previous))
+        correction = correction + step / (1.0 - float(np.clip(ratio, -MAX_RATIO, MAX_RATIO)))
+        motion = motion.replanned(correction)
+        previous = step
+        rounds += 1
+    gait = replace(gait, motion=motion)
+    zmp = analyser.zmp.evaluate(ik.q_rad, ik.qd_rad_s, qdd, trajectory.stance_is_left)
+    analysis = analyser.analyse_joints(gait, trajectory, ik, qdd, zmp)
+    contact = planned_contact(analysis)
+    com = analysis.to_world(analysis.position_com_in_stance_m)
+    return replace(
+        analysis,
+        contact=contact,
+        dynamics=DynamicAnalysis(
+            torque_ratio=motor_torque_ratio(robot, contact.tau_Nm, ik.qd_rad_s),
+            position_com_in_world_m=com,
+            velocity_com_in_world_m_s=np.gradient(com, 1.0 / rate_hz, axis=0),
+            correction_rounds=rounds,
+            correction_change_m=change,
+        ),
+    )

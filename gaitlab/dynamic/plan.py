@@ -1,0 +1,334 @@
+"""From a gait's footsteps to the CoM plan and the task trajectory of a dynamic gait.
+
+The phases of a dynamic gait say where and when the feet are (as for a static gait); this module
+turns them into the ZMP problem of `gaitlab.dynamic.lipm` and its solution back into a `Trajectory`:
+
+- time grid: each phase cut into equal intervals of at most `max_interval_s`, so that every phase
+  boundary is a knot;
+- support polygon at each knot: the phase's (`gaitlab.stability.phase_polygons`) in the world; a
+  knot on a boundary between single and double support takes the single-support foot's, since the
+  ZMP is continuous;
+- ZMP reference: the stance sole's centre in single support (or a heel-to-toe line, `zmp_shift_m`),
+  a straight line from one sole to the next in double support, free (weight 0) in the initial and
+  final phases, where the CoM sets off from standing and comes back to rest;
+- CoM height: `gaitlab.dynamic.height`;
+- the trajectory: the eq. (2) trajectory of the phases (torso, stance frames, contacts) with the
+  CoM at its planned height, its horizontal path replaced by the plan and every swing (a run of single-support
+  phases on one foot) replaced by one polynomial per coordinate through the phases' end postures,
+  with zero velocity and acceleration at lift-off and touchdown.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from gaitlab.dynamic.height import com_height
+from gaitlab.dynamic.lipm import ComPlan, ComProblem, plan_com
+from gaitlab.model.stability import SupportPolygon, phase_polygons
+from gaitlab.phases.gait import Gait
+from gaitlab.phases.posture import SWING, SWING_RPY
+from gaitlab.phases.schema import PhaseKind
+from gaitlab.phases.trajectory import (
+    Trajectory,
+    phase_start_times_s,
+    sample_phases,
+    stance_poses_in_world,
+)
+from runtime.maths.rotations import rpy_to_matrix
+from runtime.robot.model import Robot
+
+
+@dataclass(frozen=True)
+class PlanSettings:
+    """How the CoM is planned. Lengths [m], times [s]."""
+
+    zmp_margin_m: float
+    """The ZMP keeps this far inside every support polygon."""
+    zmp_shift_m: float = 0.0
+    """In single support the ZMP reference moves from this far behind the sole centre to this far
+    ahead of it (heel to toe, along the direction of travel projected on the sole's x axis)."""
+    com_bounce_m: float = 0.0
+    """Peak-to-peak rise and fall of the CoM once per step (`gaitlab.dynamic.height`)."""
+    com_bounce_phase: float = 0.0
+    """Fraction of a step by which the CoM's highest point follows the middle of single support."""
+    max_interval_s: float = 0.01
+    """Longest interval of the planning grid."""
+    jerk_weight: float = 1e-10
+    """ρ of `gaitlab.dynamic.lipm` where the ZMP follows its reference."""
+    free_jerk_weight: float = 1e-7
+    """ρ in the initial and final phases, where the ZMP is free: the smoothest path wins there."""
+    gravity_m_s2: float = 9.81
+
+
+@dataclass(frozen=True)
+class Grid:
+    """The planning grid: knot times and the phase whose polygon and reference apply at each knot."""
+
+    time_s: np.ndarray
+    phase_index: np.ndarray
+    """(N + 1,) phase of each knot (at a boundary: the single-support neighbour, else the later)."""
+    interval_phase: np.ndarray
+    """(N,) phase of each interval."""
+
+
+def planning_grid(gait: Gait, max_interval_s: float) -> Grid:
+    """Knots at every phase boundary and at most `max_interval_s` apart inside phases."""
+    starts = phase_start_times_s(gait)
+    times, owners = [np.zeros(1)], [np.zeros(1, dtype=int)]
+    for i, phase in enumerate(gait.phases):
+        count = max(1, int(np.ceil(phase.duration_s / max_interval_s - 1e-9)))
+        times.append(starts[i] + phase.duration_s * np.arange(1, count + 1) / count)
+        owners.append(np.full(count, i))
+    interval_phase = np.concatenate(owners[1:])
+    knot_phase = np.r_[0, interval_phase]
+    single = np.array([not p.kind.both_feet_down for p in gait.phases])
+    boundary = np.flatnonzero(np.diff(knot_phase) != 0)  # knot boundary: last knot of phase i
+    for k in boundary:
+        before, after = knot_phase[k], knot_phase[k + 1]
+        knot_phase[k] = before if single[before] and not single[after] else after
+    return Grid(np.concatenate(times), knot_phase, interval_phase)
+
+
+def world_polygons(gait: Gait, robot: Robot, poses: list[np.ndarray]) -> list[SupportPolygon]:
+    """Each phase's support polygon in the gait's world frame (`poses`: the stance soles in the world)."""
+    polygons = []
+    for polygon, pose in zip(phase_polygons(gait, robot), poses, strict=True):
+        rotation, origin = pose[:2, :2], pose[:2, 3]
+        normals = polygon.normals @ rotation.T
+        polygons.append(
+            SupportPolygon(
+                polygon.vertices_xy_m @ rotation.T + origin,
+                normals,
+                polygon.offsets_m + normals @ origin,
+                polygon.edge_count,
+            )
+        )
+    return polygons
+
+
+def _com_in_world(gait: Gait, poses: list[np.ndarray], at_end: bool) -> np.ndarray:
+    """World CoM (3,) at the gait's start or end [m]."""
+    phase = gait.phases[-1] if at_end else gait.phases[0]
+    pose = poses[-1 if at_end else 0]
+    com = (phase.end if at_end else phase.start).position_com_in_stance_m
+    return pose[:3, :3] @ com + pose[:3, 3]
+
+
+def _reference(
+    gait: Gait,
+    poses: list[np.ndarray],
+    grid: Grid,
+    start_xy: np.ndarray,
+    end_xy: np.ndarray,
+    shift_m: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """(ZMP reference (N + 1, 2) [m], tracking weight (N + 1,)) at the knots: over each swing a line
+    from heel to toe of the stance sole (`shift_m` each side of its centre, along the travel of that
+    foot from its previous to its next stance projected on the sole's x axis), in double support a
+    line from the last toe point to the next heel point; free in the initial and final phases."""
+    starts = phase_start_times_s(gait)
+    ends = starts + [p.duration_s for p in gait.phases]
+    runs = swing_runs(gait)
+    heel_toe = []
+    for n, (first, _) in enumerate(runs):
+        centre, forward = poses[first][:2, 3], poses[first][:2, 0]
+        shift = np.zeros(2)
+        if 0 < n < len(runs) - 1:
+            travel = poses[runs[n + 1][0]][:2, 3] - poses[runs[n - 1][0]][:2, 3]
+            if np.linalg.norm(travel) > 1e-6:
+                shift = shift_m * float(forward @ travel) / float(np.linalg.norm(travel)) * forward
+        heel_toe.append((centre - shift, centre + shift))
+    reference = np.empty((len(grid.time_s), 2))
+    weight = np.ones(len(grid.time_s))
+    for n, (first, last) in enumerate(runs):
+        rows = (grid.phase_index >= first) & (grid.phase_index <= last)
+        tau = ((grid.time_s[rows] - starts[first]) / (ends[last] - starts[first]))[:, None]
+        heel, toe = heel_toe[n]
+        reference[rows] = heel + np.clip(tau, 0.0, 1.0) * (toe - heel)
+    for i, phase in enumerate(gait.phases):
+        if not phase.kind.both_feet_down:
+            continue
+        rows = grid.phase_index == i
+        before = [n for n, (_, last) in enumerate(runs) if last < i]
+        after = [n for n, (first, _) in enumerate(runs) if first > i]
+        start = heel_toe[before[-1]][1] if before else start_xy
+        stop = heel_toe[after[0]][0] if after else end_xy
+        tau = np.clip((grid.time_s[rows] - starts[i]) / phase.duration_s, 0.0, 1.0)[:, None]
+        reference[rows] = start + tau * (stop - start)
+        if phase.kind in (PhaseKind.INITIAL, PhaseKind.FINAL):
+            weight[rows] = 0.0
+    return reference, weight
+
+
+def com_problem(gait: Gait, robot: Robot, settings: PlanSettings) -> tuple[ComProblem, Grid]:
+    """The ZMP problem of a gait on its planning grid."""
+    grid = planning_grid(gait, settings.max_interval_s)
+    poses = stance_poses_in_world(gait.phases)
+    start, end = _com_in_world(gait, poses, False), _com_in_world(gait, poses, True)
+    reference, weight = _reference(gait, poses, grid, start[:2], end[:2], settings.zmp_shift_m)
+    polygons = world_polygons(gait, robot, poses)
+    normals = np.stack([p.normals for p in polygons])[grid.phase_index]
+    offsets = np.stack([p.offsets_m for p in polygons])[grid.phase_index] - settings.zmp_margin_m
+    height, _, height_acceleration = com_height(
+        gait, swing_runs(gait), settings.com_bounce_m, settings.com_bounce_phase, grid.time_s
+    )
+    free = np.array([p.kind in (PhaseKind.INITIAL, PhaseKind.FINAL) for p in gait.phases])
+    jerk_weight = np.where(free[grid.interval_phase], settings.free_jerk_weight, settings.jerk_weight)
+    problem = ComProblem(
+        time_s=grid.time_s,
+        height_m=height,
+        height_acceleration_m_s2=height_acceleration,
+        reference_xy_m=reference,
+        weight=weight,
+        normals=normals,
+        offsets_m=offsets,
+        edge_count=np.array([p.edge_count for p in polygons])[grid.phase_index],
+        start=np.array([[start[0], 0.0, 0.0], [start[1], 0.0, 0.0]]),
+        end=np.array([[end[0], 0.0, 0.0], [end[1], 0.0, 0.0]]),
+        jerk_weight=jerk_weight,
+        gravity_m_s2=settings.gravity_m_s2,
+    )
+    return problem, grid
+
+
+def corrected(problem: ComProblem, correction_xy_m: np.ndarray) -> ComProblem:
+    """`problem` for a model whose ZMP is off by `correction_xy_m` (N + 1, 2) at the knots (full
+    dynamics − model): the model ZMP aims at reference − correction, and every polygon edge holds
+    for model ZMP + correction."""
+    return replace(
+        problem,
+        reference_xy_m=problem.reference_xy_m - correction_xy_m,
+        offsets_m=problem.offsets_m - np.einsum("kej,kj->ke", problem.normals, correction_xy_m),
+    )
+
+
+def swing_polynomial(via_s: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Coefficients (degree + 1, m), lowest first, of the polynomial p(s) on s ∈ [0, 1] with
+    p(0) = points[0], p(1) = points[-1], zero first and second derivatives at both ends, and
+    p(via_s[i]) = points[1 + i] (degree 5 + number of vias)."""
+    degree = 5 + len(via_s)
+    powers = np.arange(degree + 1)
+
+    def row(s: float, derivative: int) -> np.ndarray:
+        factor = np.ones(degree + 1)
+        exponent = powers.astype(float)
+        for _ in range(derivative):
+            factor = factor * exponent
+            exponent = exponent - 1
+        return np.where(exponent >= 0, factor * s ** np.maximum(exponent, 0), 0.0)
+
+    rows = [row(0.0, 0), row(0.0, 1), row(0.0, 2), row(1.0, 0), row(1.0, 1), row(1.0, 2)]
+    rows += [row(float(s), 0) for s in via_s]
+    m = points.shape[1]
+    zeros = np.zeros((2, m))
+    rhs = np.vstack([points[:1], zeros, points[-1:], zeros, points[1:-1]])
+    return np.linalg.solve(np.array(rows), rhs)
+
+
+def _evaluate(coefficients: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """p(s) and dp/ds of polynomial coefficients (degree + 1, m) at s (n,)."""
+    powers = np.arange(len(coefficients))
+    value = (s[:, None] ** powers) @ coefficients
+    slope = (powers[1:] * s[:, None] ** (powers[1:] - 1)) @ coefficients[1:]
+    return value, slope
+
+
+def swing_runs(gait: Gait) -> list[tuple[int, int]]:
+    """(first, last) phase indices of every swing: a run of single-support phases on one stance foot."""
+    runs: list[tuple[int, int]] = []
+    for i, phase in enumerate(gait.phases):
+        if phase.kind.both_feet_down:
+            continue
+        if runs and runs[-1][1] == i - 1 and gait.phases[i - 1].stance is phase.stance:
+            runs[-1] = (runs[-1][0], i)
+        else:
+            runs.append((i, i))
+    return runs
+
+
+def swing_trajectory(gait: Gait, rate_hz: float, settings: PlanSettings) -> Trajectory:
+    """The gait's eq. (2) trajectory with every swing on its polynomial and the CoM at its planned
+    height (module docstring); the CoM's horizontal path is eq. (2)'s until `with_com` puts the plan in."""
+    base = sample_phases(gait, rate_hz)
+    task, rate = base.task.copy(), base.task_rate.copy()
+    task[:, 2], rate[:, 2], _ = com_height(
+        gait, swing_runs(gait), settings.com_bounce_m, settings.com_bounce_phase, base.time_s
+    )
+    starts = phase_start_times_s(gait)
+    ends = starts + [p.duration_s for p in gait.phases]
+    swing = np.r_[np.arange(SWING.start, SWING.stop), np.arange(SWING_RPY.start, SWING_RPY.stop)]
+    for first, last in swing_runs(gait):
+        t0, t1 = starts[first], ends[last]
+        rows = np.flatnonzero((base.phase_index >= first) & (base.phase_index <= last))
+        points = np.vstack(
+            [gait.phases[first].start.vector[swing]]
+            + [gait.phases[i].end.vector[swing] for i in range(first, last + 1)]
+        )
+        coefficients = swing_polynomial((ends[first:last] - t0) / (t1 - t0), points)
+        value, slope = _evaluate(coefficients, (base.time_s[rows] - t0) / (t1 - t0))
+        task[np.ix_(rows, swing)] = value
+        rate[np.ix_(rows, swing)] = slope / (t1 - t0)
+    return _with_task(base, task, rate)
+
+
+def with_com(trajectory: Trajectory, plan: ComPlan) -> Trajectory:
+    """`trajectory` with the CoM's horizontal path (and rate) of `plan`, in each sample's stance frame."""
+    task, rate = trajectory.task.copy(), trajectory.task_rate.copy()
+    position, velocity, _ = plan.sample(trajectory.time_s)
+    stance = trajectory.transform_stance_to_world
+    rotation_xy = stance[:, :2, :2]
+    task[:, 0:2] = np.einsum("nji,nj->ni", rotation_xy, position - stance[:, :2, 3])
+    rate[:, 0:2] = np.einsum("nji,nj->ni", rotation_xy, velocity)
+    return replace(trajectory, task=task, task_rate=rate)
+
+
+def _with_task(base: Trajectory, task: np.ndarray, rate: np.ndarray) -> Trajectory:
+    """`base` with new task vectors and rates; the swing sole poses in the world follow the task."""
+    swing_to_stance = np.zeros((len(task), 4, 4))
+    swing_to_stance[:, :3, :3] = rpy_to_matrix(task[:, SWING_RPY])
+    swing_to_stance[:, :3, 3] = task[:, SWING]
+    swing_to_stance[:, 3, 3] = 1.0
+    swing_to_world = base.transform_stance_to_world @ swing_to_stance
+    left = np.where(base.stance_is_left[:, None, None], base.transform_stance_to_world, swing_to_world)
+    right = np.where(base.stance_is_left[:, None, None], swing_to_world, base.transform_stance_to_world)
+    return replace(
+        base,
+        task=task,
+        task_rate=rate,
+        transform_left_sole_to_world=left,
+        transform_right_sole_to_world=right,
+    )
+
+
+@dataclass(frozen=True)
+class PlannedMotion:
+    """A dynamic gait's motion: the CoM plan of its problem (a `gaitlab.phases.gait.Motion`).
+
+    `problem` is the uncorrected one; `correction_xy_m` the full-dynamics correction the plan was made
+    with (`corrected`). Swing trajectories are kept per sampling rate in `swings`, which the motions
+    of later correction rounds share."""
+
+    plan: ComPlan
+    problem: ComProblem
+    grid: Grid
+    settings: PlanSettings
+    correction_xy_m: np.ndarray
+    swings: dict[float, Trajectory] = field(default_factory=dict, compare=False, repr=False)
+
+    def sample(self, gait: Gait, rate_hz: float) -> Trajectory:
+        if rate_hz not in self.swings:
+            self.swings[rate_hz] = swing_trajectory(gait, rate_hz, self.settings)
+        return with_com(self.swings[rate_hz], self.plan)
+
+    def replanned(self, correction_xy_m: np.ndarray) -> PlannedMotion:
+        """The motion planned again with the model's ZMP off by `correction_xy_m` at the knots."""
+        plan = plan_com(corrected(self.problem, correction_xy_m))
+        return replace(self, plan=plan, correction_xy_m=correction_xy_m)
+
+    def model_zmp_xy_m(self, time_s: np.ndarray) -> np.ndarray:
+        """(n, 2) ZMP of the pendulum model along the plan, c − z c̈ / (g + z̈), in the world [m]."""
+        position, _, acceleration = self.plan.sample(time_s)
+        eta = np.interp(time_s, self.problem.time_s, self.problem.eta_s2)
+        return position - eta[:, None] * acceleration

@@ -1,0 +1,59 @@
+"""Benchmark: a 10 s dynamic walk from phase file to checked table, against today's static pipeline
+(a 10 s static walk) in the same run: ratios, not wall-time assertions. Run with `make bench`."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from gaitlab.analysis import analyser_for
+from gaitlab.checks.registry import run_checks
+from gaitlab.export import build_table
+from gaitlab.phases.load import load_gait
+from tests.bench.test_bench_export import TEN_SECONDS
+from tests.bench.timing import median_s
+
+TEN_SECONDS_DYNAMIC = """robot: tulip
+stability: dynamic
+dynamic: {com_bounce_m: 0.025, com_bounce_phase: 0.25}
+walk:
+  steps: 19
+  step_length_m: 0.20
+  lift_height_m: 0.03
+  com_height_m: 0.61
+  step_period_s: 0.48
+  double_support_fraction: 0.06
+  durations_s: {initial: 0.5, final: 0.5}
+"""
+
+
+def _pipeline(path: Path) -> None:
+    gait = load_gait(path)
+    analysis = analyser_for(gait).analyse(gait)
+    build_table(analysis, run_checks(analysis))
+
+
+def test_dynamic_walk_to_a_checked_table(tmp_path: Path) -> None:
+    static, dynamic = tmp_path / "ten_seconds.yaml", tmp_path / "ten_seconds_dynamic.yaml"
+    static.write_text(TEN_SECONDS)
+    dynamic.write_text(TEN_SECONDS_DYNAMIC)
+    started = time.perf_counter()
+    _pipeline(static)
+    _pipeline(dynamic)  # first time: builds and compiles (or loads from the cache)
+    first = time.perf_counter() - started
+    gait = load_gait(dynamic)
+    analysis = analyser_for(gait).analyse(gait)
+    assert analysis.dynamics is not None and run_checks(analysis).passed
+    load_s = median_s(lambda: load_gait(dynamic), 7)
+    analyse_s = median_s(lambda: analyser_for(gait).analyse(gait), 7)
+    static_s = median_s(lambda: _pipeline(static), 7)
+    dynamic_s = median_s(lambda: _pipeline(dynamic), 7)
+    print(
+        f"\n10 s walks, 1 kHz tables (first run with compilation or cache load: {first * 1000:.0f} ms)\n"
+        f"  static  (eq. 2):  load + IK + checks + table          {static_s * 1000:8.1f} ms\n"
+        f"  dynamic ({gait.duration_s:.2f} s): load + plan + correction + checks + table {dynamic_s * 1000:8.1f} ms"
+        f"   (target 100 ms)\n"
+        f"    of which load + pendulum plan                   {load_s * 1000:8.1f} ms\n"
+        f"    of which correction rounds ({analysis.dynamics.correction_rounds}) + analysis     {analyse_s * 1000:8.1f} ms\n"
+        f"  ratio dynamic / static                            {dynamic_s / static_s:8.2f} x"
+    )
