@@ -22,6 +22,7 @@ from gaitlab import __version__
 from gaitlab.analysis import GaitAnalysis, analyser_for
 from gaitlab.checks.registry import run_checks
 from gaitlab.checks.result import GaitReport
+from gaitlab.contact import planned_contact
 from gaitlab.executor import Executor, LocalExecutor, Progress, run_all
 from gaitlab.files import write_atomically
 from gaitlab.phases.load import load_gait
@@ -33,8 +34,9 @@ FORMATS = ("npz", "csv")
 
 
 def build_table(analysis: GaitAnalysis, report: GaitReport) -> JointTable:
-    """The joint table of an analysed, checked gait."""
+    """The joint table of an analysed, checked gait (the newest format: with the planned contact)."""
     gait, robot, trajectory, ik = analysis.gait, analysis.robot, analysis.trajectory, analysis.ik
+    contact = planned_contact(analysis)
     displacement = trajectory.net_displacement
     starts = phase_start_times_s(gait)
     arrays = {
@@ -53,6 +55,11 @@ def build_table(analysis: GaitAnalysis, report: GaitReport) -> JointTable:
         "zmp_margin_m": analysis.zmp_margin.margin_m,
         "transform_left_sole_to_world": trajectory.transform_left_sole_to_world,
         "transform_right_sole_to_world": trajectory.transform_right_sole_to_world,
+        "tau_feedforward_Nm": contact.tau_feedforward_Nm,
+        "force_left_in_world_N": contact.force_left_in_world_N,
+        "force_right_in_world_N": contact.force_right_in_world_N,
+        "cop_left_in_world_m": contact.cop_left_in_world_m,
+        "cop_right_in_world_m": contact.cop_right_in_world_m,
     }
     metadata = {
         "tool": "gaitlab",
@@ -73,6 +80,7 @@ def build_table(analysis: GaitAnalysis, report: GaitReport) -> JointTable:
             "dyaw_rad": displacement.dyaw_rad,
         },
         "required_static_margin_m": gait.required_static_margin_m,
+        "stability": gait.stability.value,
         "phases": [
             {
                 "name": p.name,

@@ -18,7 +18,7 @@ import numpy as np
 from controllers.guard import GuardStatus
 from controllers.pd import pd_torque
 from runtime.backend import Backend, CommandMode, JointCommand, RobotState
-from runtime.joint_control import GravitySource, gravity_compensation, safety_guard
+from runtime.joint_control import GravitySource, feedforward_column, gravity_compensation, safety_guard
 from runtime.maths.profile import cosine_profile
 from runtime.maths.rotations import tilt_of_quat_wxyz, yaw_of_quat_wxyz
 from runtime.robot.model import Robot
@@ -45,7 +45,8 @@ class Reference:
 
     q_rad: np.ndarray
     qd_rad_s: np.ndarray
-    tau_gravity_Nm: np.ndarray
+    tau_feedforward_Nm: np.ndarray
+    """The tables' feed-forward column chosen by the player's `GravitySource` [N·m]."""
     contact: np.ndarray
     """(n, 2) planned contact of the left and right foot."""
     table_index: np.ndarray
@@ -53,8 +54,15 @@ class Reference:
 
     @classmethod
     def of(
-        cls, tables: list[JointTable], q_start_rad: np.ndarray, period_s: float, ramp_s: float = RAMP_S
+        cls,
+        tables: list[JointTable],
+        q_start_rad: np.ndarray,
+        period_s: float,
+        ramp_s: float = RAMP_S,
+        source: GravitySource = GravitySource.TABLE,
     ) -> Reference:
+        """The ramp from `q_start_rad` then every table in turn, the feed-forward from `source`'s column."""
+        column = [feedforward_column(table, source) for table in tables]
         first = tables[0].arrays
         ramp_rows = round(ramp_s / period_s)
         tau = np.arange(ramp_rows) / ramp_rows
@@ -63,7 +71,7 @@ class Reference:
         delta = first["q_desired_rad"][0] - q_start_rad
         parts_q = [q_start_rad + shape[:, None] * delta]
         parts_qd = [rate[:, None] * delta]
-        parts_tau = [np.repeat(first["tau_gravity_Nm"][:1], ramp_rows, axis=0)]
+        parts_tau = [np.repeat(first[column[0]][:1], ramp_rows, axis=0)]
         parts_contact = [np.ones((ramp_rows, 2), dtype=bool)]
         parts_index = [np.full(ramp_rows, -1)]
         for index, table in enumerate(tables):
@@ -71,7 +79,7 @@ class Reference:
             arrays = table.arrays
             parts_q.append(arrays["q_desired_rad"][rows])
             parts_qd.append(arrays["qd_desired_rad_s"][rows])
-            parts_tau.append(arrays["tau_gravity_Nm"][rows])
+            parts_tau.append(arrays[column[index]][rows])
             parts_contact.append(np.column_stack([arrays["contact_left"], arrays["contact_right"]])[rows])
             parts_index.append(np.full(len(arrays["time_s"][rows]), index))
         return cls(
@@ -99,7 +107,7 @@ class Reference:
             q[:rows, joint] = q_start_rad[joint] + shape * delta
             qd[:rows, joint] = rate * delta
             q[rows:, joint], qd[rows:, joint] = target, 0.0
-        return Reference(q, qd, self.tau_gravity_Nm, self.contact, self.table_index, self.ramp_rows)
+        return Reference(q, qd, self.tau_feedforward_Nm, self.contact, self.table_index, self.ramp_rows)
 
 
 @dataclass
@@ -110,7 +118,7 @@ class RunLog:
     q_rad: np.ndarray
     qd_rad_s: np.ndarray
     tau_pd_Nm: np.ndarray
-    tau_gravity_Nm: np.ndarray
+    tau_feedforward_Nm: np.ndarray
     tau_sent_Nm: np.ndarray
     foot_force_N: np.ndarray
     quat_torso_wxyz: np.ndarray
@@ -240,7 +248,7 @@ class Player:
             if mode is CommandMode.DAMPING:
                 torque[:] = 0.0
             log.time_s[k], log.q_rad[k], log.qd_rad_s[k] = now, last.q_rad, last.qd_rad_s
-            log.tau_pd_Nm[k], log.tau_gravity_Nm[k], log.tau_sent_Nm[k] = buffers.pd, gravity, torque
+            log.tau_pd_Nm[k], log.tau_feedforward_Nm[k], log.tau_sent_Nm[k] = buffers.pd, gravity, torque
             log.foot_force_N[k], log.quat_torso_wxyz[k], log.damping[k] = (
                 last.foot_force_N,
                 last.quat_torso_to_world_wxyz,
@@ -271,7 +279,7 @@ class Player:
         else:
             state, ramp_s = start, CONTINUE_RAMP_S
             self.supervisor.fresh_state(state.time_s)  # a latched safe state stays latched across runs
-        reference = Reference.of(tables, state.q_rad, period, ramp_s)
+        reference = Reference.of(tables, state.q_rad, period, ramp_s, self.gravity)
         if joint_targets_rad:
             reference = reference.with_joint_moves(joint_targets_rad, state.q_rad, period, JOINT_MOVE_S)
         return state, reference
@@ -279,10 +287,11 @@ class Player:
     def _command(
         self, reference: Reference, k: int, last: RobotState, now: float, buffers: _Buffers
     ) -> tuple[CommandMode, np.ndarray]:
-        """Eq. (11) for row k into `buffers.torque`: PD (eq. 12) plus τ_g (eq. 13), guarded; a fault
-        trips the supervisor. Returns the mode to send and the τ_g used [N·m]."""
+        """Eq. (11) for row k into `buffers.torque`: PD (eq. 12) plus the feed-forward (the table's
+        inverse dynamics, or τ_g of eq. 13), guarded; a fault trips the supervisor. Returns the mode
+        to send and the feed-forward used [N·m]."""
         supervisor = self.supervisor
-        gravity = buffers.zero if self.gravity is GravitySource.OFF else reference.tau_gravity_Nm[k]
+        gravity = buffers.zero if self.gravity is GravitySource.OFF else reference.tau_feedforward_Nm[k]
         if supervisor.damping:
             return CommandMode.DAMPING, gravity
         try:

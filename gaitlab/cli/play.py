@@ -1,4 +1,4 @@
-"""`gaitlab play TABLE...`: joint tables played with PD + gravity compensation at 1 kHz, in MuJoCo or
+"""`gaitlab play TABLE...`: joint tables played with PD + a feed-forward torque at 1 kHz, in MuJoCo or
 over the UDP hardware link; prints what the robot did. Exit 1 on a fall or a safety event."""
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from gaitlab.cli.exit_codes import EXIT_CHECK_FAILED, EXIT_OK
 
 def register(commands: Subcommands) -> None:
     play = commands.add_parser(
-        "play", help="play joint tables on the robot: PD + gravity compensation at 1 kHz"
+        "play", help="play joint tables on the robot: PD + feed-forward (inverse dynamics) at 1 kHz"
     )
     play.add_argument("tables", nargs="+", type=Path, metavar="TABLE", help="joint tables, played in order")
     play.add_argument("--robot", default="tulip")
@@ -29,24 +29,30 @@ def register(commands: Subcommands) -> None:
         help="wait this long for each state over UDP [ms] (default 1; more against a sim-server, which runs in lockstep)",
     )
     play.add_argument(
+        "--feedforward",
         "--gravity",
-        choices=["table", "online", "off"],
+        dest="feedforward",
+        choices=["table", "inverse_dynamics", "gravity", "online", "off"],
         default="table",
-        help="gravity feed-forward: the table's column (default), computed on board each tick, or off (PD only)",
+        help="torque added to the PD: the table's best (default: its inverse dynamics, gravity for a "
+        "version-1 table), its inverse dynamics, its gravity compensation, gravity computed on board "
+        "each tick, or off (PD only)",
     )
     play.add_argument("--record", type=Path, metavar="OUT.rrd", help="write a rerun recording of the run")
     play.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from runtime.joint_control import GravitySource
+    from runtime.joint_control import GravitySource, feedforward_column
     from runtime.playback import format_result, play_on
     from runtime.robot.model import load_robot
     from runtime.table_validation import load_sequence
 
     robot = load_robot(args.robot)
     tables = load_sequence(args.tables, robot, robot.control_period_s)
-    gravity = GravitySource(args.gravity)
+    gravity = GravitySource(args.feedforward)
+    for table in tables:
+        feedforward_column(table, gravity)  # refuses a source the table lacks before anything moves
     if args.backend == "udp":
         from runtime.link.udp_backend import UdpBackend
 

@@ -60,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
     from gaitlab.export import gait_files
     from gaitlab.files import write_atomically
     from gaitlab.phases.load import load_gait
-    from gaitlab.retime.gait import retime_gait
+    from gaitlab.retime.gait import DYNAMIC_NOT_RETIMED, retime_gait
     from gaitlab.retime.report import format_retime_report
     from runtime.table import SUFFIX, encode_table
 
@@ -69,9 +69,11 @@ def run(args: argparse.Namespace) -> int:
     bad, failed = False, False
     for source in sources:
         try:
-            result = retime_gait(
-                load_gait(source), args.zmp_margin, args.zmp_model, zmp_excursion_m=args.zmp_excursion
-            )
+            gait = load_gait(source)
+            if gait.dynamic is not None:
+                print(f"{gait.name}: {DYNAMIC_NOT_RETIMED}")
+                continue
+            result = retime_gait(gait, args.zmp_margin, args.zmp_model, zmp_excursion_m=args.zmp_excursion)
         except (InputError, GaitlabError) as error:
             print(f"gaitlab: error: {error}", file=sys.stderr)
             bad = True

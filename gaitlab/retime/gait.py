@@ -245,6 +245,11 @@ def _phase_retimings(paths: list[PhasePath], loop: _Loop, rate_hz: float) -> tup
     )
 
 
+DYNAMIC_NOT_RETIMED = (
+    "a dynamic gait, not retimed: its CoM plan sets its timing (gaitlab export writes its table)"
+)
+
+
 def retime_gait(
     gait: Gait,
     zmp_margin_m: float | None = None,
@@ -259,11 +264,13 @@ def retime_gait(
     `zmp_margin_m` [m] is the ZMP margin every exported sample must keep (default: the gait's
     required static margin). The result holds the retimed table (named `<gait>_retimed`) if, and
     only if, every check passes. Raises `RetimeError` for a gait retiming cannot handle (moving
-    arms, an unknown `zmp_model`).
+    arms, an unknown `zmp_model`, a dynamic gait).
     """
     from gaitlab.export import build_table
 
     started = time.perf_counter()
+    if gait.dynamic is not None:
+        raise RetimeError(f"{gait.name}: {DYNAMIC_NOT_RETIMED}")
     if zmp_model not in ("full", "point_mass"):
         raise RetimeError(f"zmp_model: expected 'full' or 'point_mass', found {zmp_model!r}")
     required = gait.required_static_margin_m if zmp_margin_m is None else float(zmp_margin_m)

@@ -111,7 +111,7 @@ def _player_tick_us(robot: Robot) -> tuple[float, float]:
         np.subtract(reference.q_rad[k], state.q_rad, out=pd)
         pd *= kp
         pd += kd * (reference.qd_rad_s[k] - state.qd_rad_s)
-        np.add(pd, reference.tau_gravity_Nm[k], out=torque)
+        np.add(pd, reference.tau_feedforward_Nm[k], out=torque)
         guard.apply(reference.q_rad[k], state.q_rad, torque, torque, state.qd_rad_s)
         tilt_of_quat_wxyz(state.quat_torso_to_world_wxyz) > FALL_TILT_RAD  # noqa: B015
 

@@ -8,7 +8,7 @@ import numpy as np
 from runtime.joint_control import gravity_compensation
 from runtime.maths.profile import cosine_profile
 from runtime.robot.model import Robot
-from runtime.table import COLUMNS, JointTable
+from runtime.table import JointTable, columns_of
 
 
 def synthetic_table(
@@ -16,7 +16,8 @@ def synthetic_table(
 ) -> JointTable:
     """`seconds` at the control rate from the standing posture and back to it; with `sway_rad`, both
     hip rolls turn by +sway and both ankle rolls by −sway along eq. (2) there and back, so the body
-    moves sideways over flat feet. τ_g is the online gravity compensation at each row."""
+    moves sideways over flat feet. τ_g is the online gravity compensation at each row. A version-1
+    table: the runtime plays those too (no inverse dynamics without the offline pipeline)."""
     rate_hz = 1.0 / robot.control_period_s
     n = round(seconds * rate_hz) + 1
     time_s = np.arange(n) / rate_hz
@@ -52,8 +53,9 @@ def synthetic_table(
         "transform_left_sole_to_world": eye,
         "transform_right_sole_to_world": eye,
     }
-    assert set(arrays) == set(COLUMNS)
+    assert set(arrays) == set(columns_of(1))
     metadata = {
+        "format_version": 1,
         "gait": name,
         "robot": robot.name,
         "robot_model_sha256": robot.model_hash,

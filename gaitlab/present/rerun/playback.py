@@ -87,13 +87,13 @@ def log_playback(
             np.column_stack(
                 [
                     log.tau_pd_Nm[rows, i],
-                    log.tau_gravity_Nm[rows, i],
+                    log.tau_feedforward_Nm[rows, i],
                     log.tau_sent_Nm[rows, i],
                     limit[i] * ones,
                     -limit[i] * ones,
                 ]
             ),
-            ["PD", "gravity", "sent", "+limit", "−limit"],
+            ["PD", "feed-forward", "sent", "+limit", "−limit"],
             [ORANGE, GREEN, BLUE, RED, RED],
         )
     corners = ["front left", "rear left", "rear right", "front right"]
