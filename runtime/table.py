@@ -124,10 +124,11 @@ class JointTable:
         return len(self.arrays["time_s"])
 
 
-def encode_table(table: JointTable, version: int = FORMAT_VERSION) -> bytes:
-    """The bytes of a table file of format `version` (deterministic; an older version for tests of
-    the reader, which must keep reading what robots still carry)."""
+def encode_table(table: JointTable) -> bytes:
+    """The bytes of a table file (deterministic) of the table's format version: the newest unless its
+    metadata says older (tests of the reader, which must keep reading what robots still carry)."""
     buffer = io.BytesIO()
+    version = table.format_version
     columns = columns_of(version)
     with zipfile.ZipFile(buffer, "w", compression=COMPRESSION) as archive:
         for name in sorted(columns):

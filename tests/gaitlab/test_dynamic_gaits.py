@@ -164,7 +164,7 @@ def test_double_support_torque_matches_pinocchio_with_the_other_sole_loaded(
         split = type(split)(split.share_on_other, force, moment, split.offset_m)
         mine = joint_torque(analyser, q, qd, qdd, left, np.ones(n, dtype=bool), split)
         for k in range(n):
-            expected = _pinocchio_with_wrench(
+            expected = pinocchio_with_wrench(
                 reference,
                 q[k],
                 qd[k],
@@ -179,7 +179,7 @@ def test_double_support_torque_matches_pinocchio_with_the_other_sole_loaded(
             )
 
 
-def _pinocchio_with_wrench(reference, q, qd, qdd, stance, other_position, force, moment):
+def pinocchio_with_wrench(reference, q, qd, qdd, stance, other_position, force, moment):
     """Pinocchio's RNEA with the stance sole at rest as the world and the wrench (force at the other
     sole's origin, moment about it, stance-frame axes) on the other foot."""
     model, data = reference.model, reference.data

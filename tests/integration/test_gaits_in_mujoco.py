@@ -1,6 +1,7 @@
-"""Every shipped gait, played from its exported table in MuJoCo with PD + gravity compensation,
-does what it says; the kicks move the ball; gravity compensation earns its place, and the offline
-τ_g column equals the runtime's own computation."""
+"""Every shipped gait, played from its exported table in MuJoCo with PD + the table's feed-forward
+(its inverse dynamics, the default), does what it says; the kicks move the ball; gravity
+compensation earns its place, the inverse dynamics tracks better still, and the offline τ_g column
+equals the runtime's own computation."""
 
 from __future__ import annotations
 
@@ -60,7 +61,9 @@ def test_kick_moves_a_ball_at_the_foot_at_least_1m(name: str, exported_tables: P
     side = -1.0 if name == "kick_right" else 1.0
     start = np.array([0.21, side * 0.09])  # just ahead of the kicking foot's toe
     sim = MujocoSim(tulip, scene_with_ball(tulip, start))
-    result = play_on(tulip, sim, _tables(exported_tables, tulip, name), None, True, sim.ground_truth)
+    result = play_on(
+        tulip, sim, _tables(exported_tables, tulip, name), None, GravitySource.TABLE, sim.ground_truth
+    )
     for _ in range(3000):  # let the ball roll out
         mujoco.mj_step(sim.model, sim.data)
     moved = np.linalg.norm(ball_position_m(sim.model, sim.data)[:2] - start)
@@ -76,7 +79,7 @@ def test_gravity_compensation_lowers_the_tracking_error(exported_tables: Path, t
     figures = {}
     for name, seconds in (("walk_forward", 5.0), ("stand", 4.0)):
         tables = _tables(exported_tables, tulip, name)
-        with_g = play_on_mujoco(tulip, tables, duration_s=seconds)
+        with_g = play_on_mujoco(tulip, tables, duration_s=seconds, gravity=GravitySource.GRAVITY)
         without = play_on_mujoco(tulip, tables, duration_s=seconds, gravity=GravitySource.OFF)
         figures[name] = (with_g.tracking_rms_rad, without.tracking_rms_rad)
         print(
@@ -88,6 +91,23 @@ def test_gravity_compensation_lowers_the_tracking_error(exported_tables: Path, t
     assert with_g < 0.5 * without
     full = _tables(exported_tables, tulip, "walk_forward")
     assert play_on_mujoco(tulip, full, gravity=GravitySource.OFF).fell  # and without τ_g the walk falls
+
+
+@pytest.mark.parametrize("name", ["walk_forward", "turn_left", "walk_forward_dynamic"])
+def test_inverse_dynamics_tracks_better_than_gravity_compensation(
+    name: str, exported_tables: Path, tulip: Robot
+) -> None:
+    """The table's inverse dynamics (version 2, the default) against its τ_g, whole gaits in MuJoCo."""
+    tables = _tables(exported_tables, tulip, name)
+    inverse = play_on_mujoco(tulip, tables, gravity=GravitySource.INVERSE_DYNAMICS)
+    gravity = play_on_mujoco(tulip, tables, gravity=GravitySource.GRAVITY)
+    print(
+        f"{name}: leg tracking RMS {np.degrees(inverse.tracking_rms_rad):.3f} deg with the inverse dynamics, "
+        f"{np.degrees(gravity.tracking_rms_rad):.3f} deg with tau_g; torque peak "
+        f"{100 * inverse.torque_peak_ratio:.0f} % / {100 * gravity.torque_peak_ratio:.0f} %"
+    )
+    assert not inverse.fell and not inverse.safety_events
+    assert inverse.tracking_rms_rad < 0.5 * gravity.tracking_rms_rad
 
 
 def test_table_gravity_feedforward_equals_the_runtime_gravity_compensation(

@@ -1,0 +1,116 @@
+"""The planned contact of a static gait's table (format version 2) against independent oracles:
+`tau_feedforward_Nm` against pinocchio's RNEA (single support: rooted at the stance sole; double
+support: with the other sole's planned wrench applied), the soles' forces adding up to M (c̈ − g)
+of the CoM by finite differences, each centre of pressure inside its own sole (brute force), and
+the force-weighted centres of pressure at the table's ZMP."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from gaitlab.analysis import GaitAnalysis, analyser_for
+from gaitlab.checks.registry import run_checks
+from gaitlab.export import build_table
+from gaitlab.phases.load import load_gait
+from runtime.robot.model import Robot
+from runtime.robot.side import Side
+from runtime.table import JointTable
+from tests.gaitlab.test_dynamic_gaits import pinocchio_with_wrench
+from tests.gaitlab.test_retime import PinocchioTorque
+from tests.paths import REPOSITORY
+
+STEP = REPOSITORY / "gaits" / "tulip" / "primitives" / "step_forward.yaml"
+
+
+@pytest.fixture(scope="module")
+def step() -> tuple[GaitAnalysis, JointTable]:
+    gait = load_gait(STEP)
+    analysis = analyser_for(gait).analyse(gait)
+    return analysis, build_table(analysis, run_checks(analysis))
+
+
+def _rows(table: JointTable) -> tuple[np.ndarray, np.ndarray]:
+    """Every 97th sample in single support and in double support."""
+    both = table.arrays["contact_left"] & table.arrays["contact_right"]
+    rows = np.arange(0, len(table), 97)
+    return rows[~both[rows]], rows[both[rows]]
+
+
+def test_single_support_feedforward_is_pinocchio_rnea_on_the_stance_sole(
+    step: tuple[GaitAnalysis, JointTable], tulip: Robot
+) -> None:
+    analysis, table = step
+    single, _ = _rows(table)
+    assert len(single) > 10
+    reference = PinocchioTorque(tulip)
+    q, qd, qdd = analysis.ik.q_rad, analysis.ik.qd_rad_s, analysis.qdd_rad_s2
+    for k in single:
+        stance = Side.LEFT if table.arrays["stance_is_left"][k] else Side.RIGHT
+        expected = reference(q[k], qd[k], qdd[k], stance) + tulip.damping_Nms_per_rad * qd[k]
+        np.testing.assert_allclose(table.arrays["tau_feedforward_Nm"][k], expected, rtol=0, atol=1e-8)
+        swing = "right" if stance is Side.LEFT else "left"
+        assert np.all(table.arrays[f"force_{swing}_in_world_N"][k] == 0.0)
+
+
+def test_double_support_feedforward_is_pinocchio_rnea_with_the_planned_wrench(
+    step: tuple[GaitAnalysis, JointTable], tulip: Robot
+) -> None:
+    """The other sole's wrench from the table: its force at its centre of pressure, and its share of
+    the total yaw moment about the ZMP (the table holds no yaw moment; the analysis does)."""
+    analysis, table = step
+    _, both = _rows(table)
+    assert len(both) > 10
+    reference = PinocchioTorque(tulip)
+    q, qd, qdd = analysis.ik.q_rad, analysis.ik.qd_rad_s, analysis.qdd_rad_s2
+    for k in both:
+        stance = Side.LEFT if table.arrays["stance_is_left"][k] else Side.RIGHT
+        other = "right" if stance is Side.LEFT else "left"
+        world_to_stance = np.linalg.inv(analysis.trajectory.transform_stance_to_world[k])
+        rotation = world_to_stance[:3, :3]
+        force = rotation @ table.arrays[f"force_{other}_in_world_N"][k]
+        cop = world_to_stance[:3, :3] @ table.arrays[f"cop_{other}_in_world_m"][k] + world_to_stance[:3, 3]
+        sole = analysis.position_swing_in_stance_m[k]
+        cop[2] = sole[2]  # the sole is on the ground to the CLIK's residual (~1e-9 m): its plane
+        total = analysis.force_contact_in_stance_N[k]
+        zmp = np.r_[analysis.position_zmp_in_stance_m[k], 0.0]
+        yaw = analysis.moment_contact_about_stance_origin_Nm[k, 2] - np.cross(zmp, total)[2]
+        moment = np.cross(cop - sole, force) + np.array([0.0, 0.0, force[2] / total[2] * yaw])
+        expected = pinocchio_with_wrench(reference, q[k], qd[k], qdd[k], stance, sole, force, moment)
+        expected = expected + tulip.damping_Nms_per_rad * qd[k]
+        scale = max(1.0, float(np.abs(expected).max()))  # the wrench passes through world poses
+        np.testing.assert_allclose(table.arrays["tau_feedforward_Nm"][k], expected, rtol=0, atol=1e-9 * scale)
+
+
+def test_sole_forces_add_up_to_mass_times_com_acceleration(step: tuple[GaitAnalysis, JointTable]) -> None:
+    _, table = step
+    arrays = table.arrays
+    com = arrays["position_com_in_world_m"]
+    dt = 1.0 / table.rate_hz
+    acceleration = (com[2:] - 2 * com[1:-1] + com[:-2]) / dt**2
+    mass = sum(inertia.mass for inertia in analyser_for(step[0].gait).robot.pinocchio_fixed_base.inertias)
+    total = (arrays["force_left_in_world_N"] + arrays["force_right_in_world_N"])[1:-1]
+    inside = arrays["phase_index"][2:] == arrays["phase_index"][:-2]
+    error = np.abs(total - mass * (acceleration - [0.0, 0.0, -9.81]))[inside]
+    assert np.percentile(error, 99) < 2.0  # N, of ~294 N: finite differences of a 1 kHz CoM
+
+
+def test_each_centre_of_pressure_lies_under_its_sole_and_they_average_to_the_zmp(
+    step: tuple[GaitAnalysis, JointTable], tulip: Robot
+) -> None:
+    _, table = step
+    arrays = table.arrays
+    weighted = np.zeros((len(table), 2))
+    for side in ("left", "right"):
+        force, cop = arrays[f"force_{side}_in_world_N"], arrays[f"cop_{side}_in_world_m"]
+        pose = arrays[f"transform_{side}_sole_to_world"]
+        in_sole = np.einsum("nji,nj->ni", pose[:, :3, :3], cop - pose[:, :3, 3])
+        corners = np.array(getattr(tulip.description.feet, side).contact_corners_in_sole_m)
+        loaded = force[:, 2] > 1.0
+        assert np.all(np.abs(in_sole[loaded, 2]) < 1e-9) and np.all(np.abs(cop[:, 2]) < 1e-9)
+        assert np.all(in_sole[loaded, 0] <= corners[:, 0].max() + 1e-9)
+        assert np.all(in_sole[loaded, 0] >= corners[:, 0].min() - 1e-9)
+        assert np.all(np.abs(in_sole[loaded, 1]) <= np.abs(corners[:, 1]).max() + 1e-9)
+        weighted += force[:, 2:3] * cop[:, :2]
+    normal = arrays["force_left_in_world_N"][:, 2] + arrays["force_right_in_world_N"][:, 2]
+    np.testing.assert_allclose(weighted / normal[:, None], arrays["position_zmp_in_world_m"], atol=1e-9)
