@@ -40,6 +40,8 @@ def validate_table(table: JointTable, robot: Robot, path: Path, period_s: float)
         refuse("rate_hz", f"expected {1.0 / period_s:g} Hz (the control rate), found {rate:g}")
     if problems:
         raise InputError(problems)
+    # the inverse dynamics may peak past a motor's limit for an instant (a kick: 100.2 % of the knee's);
+    # the guard saturates the command, and `gaitlab check` judges the plan: only finiteness here
     feedforward = ("tau_feedforward_Nm",) if table.has_inverse_dynamics else ()
     for name in ("q_desired_rad", "qd_desired_rad_s", "tau_gravity_Nm", *feedforward, "alpha", "time_s"):
         bad = np.argwhere(~np.isfinite(table.arrays[name]))
@@ -52,10 +54,7 @@ def validate_table(table: JointTable, robot: Robot, path: Path, period_s: float)
     for label, values, low, high in (
         ("q_desired_rad", q, limits.lower_rad - LIMIT_TOLERANCE_RAD, limits.upper_rad + LIMIT_TOLERANCE_RAD),
         ("qd_desired_rad_s", table.arrays["qd_desired_rad_s"], -limits.velocity_rad_s, limits.velocity_rad_s),
-        *(
-            (name, table.arrays[name], -limits.torque_Nm, limits.torque_Nm)
-            for name in ("tau_gravity_Nm", *feedforward)
-        ),
+        ("tau_gravity_Nm", table.arrays["tau_gravity_Nm"], -limits.torque_Nm, limits.torque_Nm),
     ):
         outside = np.argwhere((values < low) | (values > high))
         if len(outside):

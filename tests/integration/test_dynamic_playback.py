@@ -28,7 +28,7 @@ HEADING_BAR_RAD = np.radians(5.0)
 def test_dynamic_gait_meets_the_bars(name: str, exported_tables: Path, tulip: Robot) -> None:
     tables = load_sequence([exported_tables / f"{name}.table.npz"], tulip, tulip.control_period_s)
     table = tables[0]
-    assert table.metadata["stability"] == "dynamic" and table.metadata["feedforward"] == "inverse_dynamics"
+    assert table.metadata["stability"] == "dynamic" and table.has_inverse_dynamics
     result = play_on_mujoco(tulip, tables)
     dx, dy, dyaw = planned_displacement(tables)
     assert result.displacement_xy_m is not None

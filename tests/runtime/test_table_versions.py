@@ -63,10 +63,10 @@ def test_a_newer_version_and_missing_columns_are_refused(tulip: Robot, tmp_path:
         read_table(path)
 
 
-def test_a_feedforward_beyond_the_motor_limits_is_refused(tulip: Robot, tmp_path: Path) -> None:
+def test_a_non_finite_feedforward_is_refused(tulip: Robot, tmp_path: Path) -> None:
     table = _version_2(tulip)
-    table.arrays["tau_feedforward_Nm"][10, 3] = 2 * tulip.limits.torque_Nm[3]
-    with pytest.raises(InputError, match="tau_feedforward_Nm.*row 10"):
+    table.arrays["tau_feedforward_Nm"][10, 3] = np.inf
+    with pytest.raises(InputError, match="tau_feedforward_Nm: non-finite value at row 10"):
         load_sequence([_written(tmp_path, table)], tulip, tulip.control_period_s)
 
 

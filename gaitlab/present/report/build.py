@@ -22,6 +22,7 @@ from gaitlab.export import build_table, gait_files
 from gaitlab.files import write_atomically
 from gaitlab.phases.gait import Gait
 from gaitlab.phases.load import load_gait
+from gaitlab.phases.schema import PhaseFile
 from gaitlab.present.report import plots as report_plots
 from gaitlab.present.report.html import render_gait_page, render_index
 from gaitlab.present.report.summary import INDEX, GaitSummary, Image, Job, ReportResult, SimulationSummary
@@ -158,6 +159,7 @@ def _report_gait(job: Job) -> GaitSummary:
         simulation, refused, result = _simulate(analysis, report)
         if result is not None and simulation is not None:
             images += _draw_simulation(job, analysis, result, simulation)
+        images += _draw_speed_sweep(job, gait)
     summary = GaitSummary(
         gait=gait.name,
         page=f"{job.slug}.html",
@@ -168,7 +170,9 @@ def _report_gait(job: Job) -> GaitSummary:
         required_static_margin_m=required,
         worst_static_margin_m=float(np.min(analysis.static_margin.margin_m)),
         worst_zmp_margin_m=float(np.min(analysis.zmp_margin.margin_m)),
-        static_torque_ratio=_result(report, "static_torque").worst,
+        static_torque_ratio=_result(
+            report, "static_torque" if gait.dynamic is None else "joint_torque"
+        ).worst,
         failed_checks=tuple(r.name for r in report.results if r.status is Status.FAIL),
         simulation=simulation,
         simulation_refused=refused,
@@ -323,3 +327,32 @@ def _draw_simulation(
 
 # --------------------------------------------------------------------------------------------------
 # Command line
+
+
+SWEEP_FRACTIONS = (0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2)
+"""Step lengths of the speed sweep on a dynamic forward walk's page, as fractions of its own."""
+
+
+def _draw_speed_sweep(job: Job, gait: Gait) -> list[Image]:
+    """Speed against step length, for a dynamic walk straight ahead (`gaitlab.dynamic.sweep`)."""
+    from gaitlab.dynamic.sweep import step_length_sweep
+    from runtime.config import load_yaml, validate
+
+    walk = validate(PhaseFile, load_yaml(job.source)).walk
+    if gait.dynamic is None or walk is None or walk.direction_deg or walk.turn_deg or not walk.step_length_m:
+        return []
+    points = step_length_sweep(job.source, [round(f * walk.step_length_m, 4) for f in SWEEP_FRACTIONS])
+    return [
+        _save(
+            job,
+            "sim_speed_sweep",
+            report_plots.speed_against_step_length(gait.name, points, walk.step_length_m),
+            "mean speed against step length, planned and in MuJoCo",
+            "The same phase file with its step length swept (everything else kept): each gait planned, "
+            "checked and played in MuJoCo. Line: planned mean speed (net distance over the whole duration) "
+            "of the gaits that pass their checks; markers: the speed walked in MuJoCo, filled where the run "
+            "meets the bars (no fall, within 5 % of the distance and 5° of the heading, no leg joint above "
+            "90 % of its torque limit), with the torque peak; crosses: refused or failing a check. Dotted: "
+            "this file's step length.",
+        )
+    ]

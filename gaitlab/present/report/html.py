@@ -222,10 +222,21 @@ def render_gait_page(
                 "static margin",
                 _e(
                     f"worst {1000 * summary.worst_static_margin_m:.1f} mm, required {1000 * summary.required_static_margin_m:.1f} mm"
+                    if gait.dynamic is None
+                    else f"worst {1000 * summary.worst_static_margin_m:.1f} mm, not required (a dynamic gait)"
                 ),
             ),
-            ("ZMP margin", _e(f"worst {1000 * summary.worst_zmp_margin_m:.1f} mm, required ≥ 0 mm")),
-            ("peak static torque", _e(f"{100 * summary.static_torque_ratio:.0f} % of the motor limit")),
+            (
+                "ZMP margin",
+                _e(
+                    f"worst {1000 * summary.worst_zmp_margin_m:.1f} mm, required ≥ "
+                    f"{0 if gait.dynamic is None else 1000 * (gait.dynamic.zmp_margin_m or 0):.0f} mm"
+                ),
+            ),
+            (
+                "peak static torque" if gait.dynamic is None else "peak torque (inverse dynamics)",
+                _e(f"{100 * summary.static_torque_ratio:.0f} % of the motor limit"),
+            ),
         ]
     )
     simulation_images = [image for image in images if Path(image.file).stem.startswith("sim_")]
@@ -243,7 +254,9 @@ def render_gait_page(
         _figure_html(by_name["margins"]),
         '<h2 id="joint-angles">Joint angles</h2>',
         _figure_html(by_name["joint_angles"]),
-        '<h2 id="static-torques">Static torques</h2>',
+        '<h2 id="static-torques">Static torques</h2>'
+        if gait.dynamic is None
+        else '<h2 id="static-torques">Torques fed forward (inverse dynamics)</h2>',
         _figure_html(by_name["static_torques"]),
         '<h2 id="joint-velocities">Joint velocities</h2>',
         _figure_html(by_name["joint_velocities"]),

@@ -20,9 +20,12 @@ from gaitlab.phases.trajectory import phase_start_times_s
 from runtime.robot.side import Side
 
 if TYPE_CHECKING:
+    from collections.abc import Sequence
+
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
+    from gaitlab.dynamic.sweep import SweepPoint
     from runtime.player import PlaybackResult
 
 DPI = 100
@@ -338,18 +341,75 @@ def joint_velocities(analysis: GaitAnalysis) -> tuple[bytes, tuple[int, int]]:
 
 
 def static_torques(analysis: GaitAnalysis) -> tuple[bytes, tuple[int, int]]:
-    """Static (gravity) torques τ_g [N·m] against ± the motor torque limits."""
+    """The torques a gait is checked by [N·m] against ± the motor torque limits: the static (gravity)
+    torques τ_g, or a dynamic gait's inverse dynamics fed forward."""
+    from gaitlab.contact import planned_contact
+
     limit = analysis.robot.limits.torque_Nm
+    static = analysis.gait.dynamic is None
+    title = (
+        "static torques τ_g = α G_R + (1 − α) G_L"
+        if static
+        else "inverse-dynamics torques fed forward (with viscous friction)"
+    )
     return joint_grid(
         analysis,
-        analysis.tau_gravity_Nm,
+        analysis.tau_gravity_Nm if static else planned_contact(analysis).tau_feedforward_Nm,
         -limit,
         limit,
         1.0,
         "N·m",
-        f"{analysis.gait.name}: static torques τ_g = α G_R + (1 − α) G_L against ± the motor torque limits",
-        "τ_g",
+        f"{analysis.gait.name}: {title} against ± the motor torque limits",
+        "τ_g" if static else "τ",
     )
+
+
+def speed_against_step_length(
+    gait_name: str, points: Sequence[SweepPoint], step_length_m: float
+) -> tuple[bytes, tuple[int, int]]:
+    """Mean speed [m/s] against step length [m] of a step-length sweep (`gaitlab.dynamic.sweep`)."""
+    size = (9.0, 4.2)
+    figure = _figure(*size)
+    axes = figure.add_subplot()
+    passing = [p for p in points if p.checks_passed and p.planned_speed_m_s is not None]
+    axes.plot(
+        [p.step_length_m * 100 for p in passing],
+        [p.planned_speed_m_s or 0.0 for p in passing],
+        color="grey",
+        lw=1.2,
+        label="planned (passes its checks)",
+    )
+    for point in points:
+        x = point.step_length_m * 100
+        if point.simulated_speed_m_s is None:
+            axes.plot(x, point.planned_speed_m_s or 0.0, "x", color="tab:red", ms=8)
+            continue
+        axes.plot(
+            x,
+            point.simulated_speed_m_s,
+            "o",
+            ms=8,
+            color="tab:green" if point.meets_bars else "tab:orange",
+            fillstyle="full" if point.meets_bars else "none",
+        )
+        axes.annotate(
+            f"{100 * (point.torque_peak_ratio or 0.0):.0f} %",
+            (x, point.simulated_speed_m_s),
+            textcoords="offset points",
+            xytext=(0, 9),
+            ha="center",
+            fontsize=8,
+        )
+    axes.plot([], [], "o", color="tab:green", label="MuJoCo, meets the bars (torque peak)")
+    axes.plot([], [], "o", color="tab:orange", fillstyle="none", label="MuJoCo, misses a bar")
+    axes.plot([], [], "x", color="tab:red", label="refused, or fails a check")
+    axes.axvline(step_length_m * 100, color="black", ls=":", lw=1)
+    axes.set_xlabel("step length [cm]")
+    axes.set_ylabel("mean speed [m/s] (start and stop included)")
+    axes.set_title(f"{gait_name}: speed against step length", fontsize=11)
+    axes.grid(True, lw=0.4, alpha=0.5)
+    axes.legend(loc="upper left", fontsize=8, frameon=False)
+    return _png(figure)
 
 
 def alpha(analysis: GaitAnalysis) -> tuple[bytes, tuple[int, int]]:
