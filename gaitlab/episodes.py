@@ -4,9 +4,10 @@ Each episode builds the field scene with the robot and the ball at a seeded rand
 `runtime.sim.simulated_episode.SimulatedEpisode` (the attacker of the paper's Fig. 4, or the defender)
 until a goal, an own goal, a fall or the time limit. Episodes run on an executor (default: `--jobs` worker processes); one of
 them can be recorded for rerun (`--record`: camera, detections, particle cloud, chosen gaits). The
-joint tables come from `gaitlab export` and `gaitlab retime`: for every gait of `RETIMED_GAITS` the
-retimed table `<gait>_retimed.table.npz` when there is one, else `<gait>.table.npz`; the kicks and the
-standing table as exported.
+joint tables come from `gaitlab export` and `gaitlab retime`: for every gait of `RETIMED_GAITS` its
+dynamic version `<gait>_dynamic.table.npz` when there is one (the fastest), else the retimed table
+`<gait>_retimed.table.npz`, else `<gait>.table.npz`; the kicks and the standing table as exported.
+The strategy picks tables by what they do (their net displacement), whichever their names.
 """
 
 from __future__ import annotations
@@ -47,6 +48,7 @@ WRONG_GUESS_STD_M = 0.2
 WRONG_GUESS_STD_RAD = math.radians(10)
 STAND = "stand"
 RETIMED = "_retimed"
+DYNAMIC = "_dynamic"
 SUFFIX = ".table.npz"
 
 
@@ -63,7 +65,7 @@ def gait_sources(robot_gaits: Path, gaits: tuple[str, ...] = DEFAULT_GAITS) -> l
 
 
 def find_tables(folder: Path, gaits: tuple[str, ...] = DEFAULT_GAITS) -> dict[str, Path]:
-    """Table file per gait (retimed preferred) plus the standing table, keyed by table name."""
+    """Table file per gait (dynamic preferred, then retimed) plus the standing table, keyed by table name."""
     if not folder.is_dir():
         raise UsageError(
             f"{folder}: no such folder of joint tables (run `gaitlab export` and `gaitlab retime`)"
@@ -71,7 +73,7 @@ def find_tables(folder: Path, gaits: tuple[str, ...] = DEFAULT_GAITS) -> dict[st
     found: dict[str, Path] = {}
     missing = []
     for gait in (*gaits, STAND):
-        for name in (gait + RETIMED, gait) if gait in RETIMED_GAITS else (gait,):
+        for name in (gait + DYNAMIC, gait + RETIMED, gait) if gait in RETIMED_GAITS else (gait,):
             path = folder / f"{name}{SUFFIX}"
             if path.is_file():
                 found[name] = path

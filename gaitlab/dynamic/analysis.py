@@ -9,7 +9,8 @@ e = ZMP(full dynamics) − ZMP(model) of the joint motion, averaged over each gr
 error e depends on the CoM changes a round makes (the first correction moves it by ~25 mm on the
 fast walk), but the rounds contract by a near-constant ratio, so the update is over-relaxed by the
 measured ratio: two or three rounds settle e to `CORRECTION_TOLERANCE_M` (at most
-`MAX_CORRECTION_ROUNDS`). The checks then judge the last round's joint motion.
+`MAX_CORRECTION_ROUNDS`). The rounds run at `CORRECTION_RATE_HZ`; the checks judge the last
+round's plan at the table's rate.
 
 Joint torques (for the torque check and the table's feed-forward): `gaitlab.contact`, the inverse
 dynamics with the contact wrench split physically between the soles in double support. Gearbox
@@ -34,9 +35,10 @@ MAX_CORRECTION_ROUNDS = 6
 CORRECTION_TOLERANCE_M = 1e-3
 """Rounds stop once the model-error estimate e of the current plan differs from the e it was made
 with by less than this anywhere [m]: the ZMP then follows its reference to about this."""
-ZMP_STRIDE = 5
-"""The correction rounds evaluate the full-dynamics ZMP at every 5th sample (200 Hz at 1 kHz, 2 per
-planning interval): the error estimate is an interval mean, and the ZMP is the costliest per sample."""
+CORRECTION_RATE_HZ = 200.0
+"""The correction rounds run the CLIK and the full-dynamics ZMP at 200 Hz (2 samples per planning
+interval; the CLIK's gain of 200/s is deadbeat at that step), only the final motion at the table's
+rate: the error estimate is an interval mean, and the rounds cost a fifth of a 1 kHz run each."""
 MAX_RATIO = 0.5
 """Bound on the estimated contraction ratio |ρ| of the rounds (β = 1 / (1 − ρ) ∈ [0.67, 2])."""
 
@@ -83,13 +85,10 @@ def _model_error(
     analyser: Analyser, motion: PlannedMotion, trajectory: Trajectory, ik: IkSolution, qdd: np.ndarray
 ) -> np.ndarray:
     """(N + 1, 2) full-dynamics ZMP − model ZMP of the joint motion, mean per planning interval [m]."""
-    rows = np.arange(0, len(trajectory), ZMP_STRIDE)
-    zmp = analyser.zmp.zmp_in_stance(
-        ik.q_rad[rows], ik.qd_rad_s[rows], qdd[rows], trajectory.stance_is_left[rows]
-    )
-    pose = trajectory.transform_stance_to_world[rows]
+    zmp = analyser.zmp.zmp_in_stance(ik.q_rad, ik.qd_rad_s, qdd, trajectory.stance_is_left)
+    pose = trajectory.transform_stance_to_world
     world = np.einsum("nij,nj->ni", pose[:, :2, :2], np.nan_to_num(zmp)) + pose[:, :2, 3]
-    time = trajectory.time_s[rows]
+    time = trajectory.time_s
     return _per_interval(time, world - motion.model_zmp_xy_m(time), motion.grid.time_s)
 
 
@@ -103,7 +102,7 @@ def analyse_dynamic(analyser: Analyser, gait: Gait, rate_hz: float) -> GaitAnaly
     previous: np.ndarray | None = None
     rounds = 0
     while True:
-        trajectory = motion.sample(gait, rate_hz)
+        trajectory = motion.sample(gait, min(rate_hz, CORRECTION_RATE_HZ))
         qdd, ik = _joint_motion(analyser, gait, trajectory)
         step = _model_error(analyser, motion, trajectory, ik, qdd) - correction
         change = float(np.abs(step).max())
@@ -118,6 +117,8 @@ def analyse_dynamic(analyser: Analyser, gait: Gait, rate_hz: float) -> GaitAnaly
         previous = step
         rounds += 1
     gait = replace(gait, motion=motion)
+    trajectory = motion.sample(gait, rate_hz)
+    qdd, ik = _joint_motion(analyser, gait, trajectory)
     zmp = analyser.zmp.evaluate(ik.q_rad, ik.qd_rad_s, qdd, trajectory.stance_is_left)
     analysis = analyser.analyse_joints(gait, trajectory, ik, qdd, zmp)
     contact = planned_contact(analysis)

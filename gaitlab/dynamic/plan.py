@@ -248,6 +248,22 @@ def swing_runs(gait: Gait) -> list[tuple[int, int]]:
     return runs
 
 
+def swing_coefficients(gait: Gait) -> list[np.ndarray]:
+    """The `swing_polynomial` of every swing run (`swing_runs`), in the swing's normalised time."""
+    starts = phase_start_times_s(gait)
+    ends = starts + [p.duration_s for p in gait.phases]
+    swing = np.r_[np.arange(SWING.start, SWING.stop), np.arange(SWING_RPY.start, SWING_RPY.stop)]
+    out = []
+    for first, last in swing_runs(gait):
+        t0, t1 = starts[first], ends[last]
+        points = np.vstack(
+            [gait.phases[first].start.vector[swing]]
+            + [gait.phases[i].end.vector[swing] for i in range(first, last + 1)]
+        )
+        out.append(swing_polynomial((ends[first:last] - t0) / (t1 - t0), points))
+    return out
+
+
 def swing_trajectory(gait: Gait, rate_hz: float, settings: PlanSettings) -> Trajectory:
     """The gait's eq. (2) trajectory with every swing on its polynomial and the CoM at its planned
     height (module docstring); the CoM's horizontal path is eq. (2)'s until `with_com` puts the plan in."""
@@ -259,14 +275,9 @@ def swing_trajectory(gait: Gait, rate_hz: float, settings: PlanSettings) -> Traj
     starts = phase_start_times_s(gait)
     ends = starts + [p.duration_s for p in gait.phases]
     swing = np.r_[np.arange(SWING.start, SWING.stop), np.arange(SWING_RPY.start, SWING_RPY.stop)]
-    for first, last in swing_runs(gait):
+    for (first, last), coefficients in zip(swing_runs(gait), swing_coefficients(gait), strict=True):
         t0, t1 = starts[first], ends[last]
         rows = np.flatnonzero((base.phase_index >= first) & (base.phase_index <= last))
-        points = np.vstack(
-            [gait.phases[first].start.vector[swing]]
-            + [gait.phases[i].end.vector[swing] for i in range(first, last + 1)]
-        )
-        coefficients = swing_polynomial((ends[first:last] - t0) / (t1 - t0), points)
         value, slope = _evaluate(coefficients, (base.time_s[rows] - t0) / (t1 - t0))
         task[np.ix_(rows, swing)] = value
         rate[np.ix_(rows, swing)] = slope / (t1 - t0)

@@ -1,5 +1,5 @@
 # yaml-language-server: $schema=../../../docs/schemas/phase-file.schema.json
-# Short primitive for the approach to the ball (runtime/strategy.py): starts and ends in the standing posture.
+# Short primitive for the approach to the ball (runtime/soccer/strategy.py): starts and ends in the standing posture.
 robot: tulip
 description: Dynamic walk of three 10 cm steps forward (4 swings, 0.30 m).
 stability: dynamic
