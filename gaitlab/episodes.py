@@ -40,6 +40,8 @@ DEFAULT_GAITS = (
     "kick_right",
 )
 """The tables the strategy chooses from: the motion primitives, the long walk and turns, the kicks."""
+DYNAMIC_ONLY_GAITS = ("walk_forward_medium",)
+"""Dynamic gaits without a static version, chosen from when their table `<gait>_dynamic` is there."""
 KICKS = ("kick_left", "kick_right")
 RETIMED_GAITS = tuple(gait for gait in DEFAULT_GAITS if gait not in KICKS)
 """The gaits played retimed. The kicks keep their designed timing: retiming slows their kick phase from
@@ -65,7 +67,8 @@ def gait_sources(robot_gaits: Path, gaits: tuple[str, ...] = DEFAULT_GAITS) -> l
 
 
 def find_tables(folder: Path, gaits: tuple[str, ...] = DEFAULT_GAITS) -> dict[str, Path]:
-    """Table file per gait (dynamic preferred, then retimed) plus the standing table, keyed by table name."""
+    """Table file per gait (dynamic preferred, then retimed) plus the standing table, keyed by table
+    name; and the tables of `DYNAMIC_ONLY_GAITS` that are there."""
     if not folder.is_dir():
         raise UsageError(
             f"{folder}: no such folder of joint tables (run `gaitlab export` and `gaitlab retime`)"
@@ -80,6 +83,9 @@ def find_tables(folder: Path, gaits: tuple[str, ...] = DEFAULT_GAITS) -> dict[st
                 break
         else:
             missing.append(gait)
+    for gait in DYNAMIC_ONLY_GAITS:
+        if (path := folder / f"{gait}{DYNAMIC}{SUFFIX}").is_file():
+            found[gait + DYNAMIC] = path
     if missing:
         raise UsageError(
             f"{folder}: no joint table for {', '.join(missing)} (expected <gait>{RETIMED}{SUFFIX} or <gait>{SUFFIX}; "
