@@ -66,6 +66,11 @@ def gait_sources(robot_gaits: Path, gaits: tuple[str, ...] = DEFAULT_GAITS) -> l
     return sources
 
 
+def gaits_to_retime(folder: Path) -> tuple[str, ...]:
+    """The gaits of `RETIMED_GAITS` without a dynamic table in `folder`: the ones episodes play retimed."""
+    return tuple(gait for gait in RETIMED_GAITS if not (folder / f"{gait}{DYNAMIC}{SUFFIX}").is_file())
+
+
 def find_tables(folder: Path, gaits: tuple[str, ...] = DEFAULT_GAITS) -> dict[str, Path]:
     """Table file per gait (dynamic preferred, then retimed) plus the standing table, keyed by table
     name; and the tables of `DYNAMIC_ONLY_GAITS` that are there."""

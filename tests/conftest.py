@@ -40,18 +40,16 @@ def exported_tables(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def soccer_tables(exported_tables: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
     """The strategy's tables: the dynamic versions of its gaits where they exist, the others retimed
     (`gaitlab retime`), the kicks and the standing table."""
-    from gaitlab.episodes import DYNAMIC, DYNAMIC_ONLY_GAITS, KICKS, RETIMED_GAITS, gait_sources
+    from gaitlab.episodes import DYNAMIC, DYNAMIC_ONLY_GAITS, KICKS, RETIMED_GAITS, gait_sources, gaits_to_retime
 
     out = tmp_path_factory.mktemp("soccer_tables")
-    dynamic = [
-        gait
-        for gait in (*RETIMED_GAITS, *DYNAMIC_ONLY_GAITS)
-        if (exported_tables / f"{gait}{DYNAMIC}.table.npz").is_file()
-    ]
-    static = tuple(gait for gait in RETIMED_GAITS if gait not in dynamic)
-    files = gait_sources(REPOSITORY / "gaits" / "tulip", static)
-    done = run_gaitlab("retime", *map(str, files), "--out", str(out), timeout_s=600)
-    assert done.returncode == 0, done.stderr[-3000:]
+    static = gaits_to_retime(exported_tables)
+    dynamic = [gait for gait in (*RETIMED_GAITS, *DYNAMIC_ONLY_GAITS) if gait not in static]
+    dynamic = [gait for gait in dynamic if (exported_tables / f"{gait}{DYNAMIC}.table.npz").is_file()]
+    if static:
+        files = gait_sources(REPOSITORY / "gaits" / "tulip", static)
+        done = run_gaitlab("retime", *map(str, files), "--out", str(out), timeout_s=600)
+        assert done.returncode == 0, done.stderr[-3000:]
     for name in (*KICKS, "stand", *(gait + DYNAMIC for gait in dynamic)):
         shutil.copy(exported_tables / f"{name}.table.npz", out)
     return out

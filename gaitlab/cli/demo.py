@@ -65,15 +65,16 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _episode(robot_gaits: Path, tables: Path, record: Path) -> int:
-    """Retime the strategy's gaits (not the kicks) into `tables`, then run and record one attacker episode."""
+    """Retime the strategy's gaits that have no dynamic version (not the kicks) into `tables`, then run
+    and record one attacker episode."""
     from gaitlab.cli.episodes import run_episodes
-    from gaitlab.episodes import RETIMED_GAITS, gait_sources
+    from gaitlab.episodes import gait_sources, gaits_to_retime
     from gaitlab.files import write_atomically
     from gaitlab.phases.load import load_gait
     from gaitlab.retime.gait import retime_gait
     from runtime.table import SUFFIX, encode_table
 
-    for source in gait_sources(robot_gaits, RETIMED_GAITS):
+    for source in gait_sources(robot_gaits, gaits_to_retime(tables)):
         retimed = retime_gait(load_gait(source))
         if retimed.table is not None:
             write_atomically(

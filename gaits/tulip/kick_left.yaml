@@ -11,4 +11,4 @@ kick:
   lift_height_m: 0.05
   kick_height_m: 0.04
   com_height_m: 0.62
-  durations_s: {initial: 1.5, backswing: 1.2, kick: 0.35, retract: 0.8, place: 1.0, final: 1.5}
+  durations_s: {initial: 1.0, backswing: 1.0, kick: 0.35, retract: 0.7, place: 0.8, final: 1.0}

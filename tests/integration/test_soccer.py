@@ -101,7 +101,7 @@ def test_missing_tables_are_named(tmp_path: Path) -> None:
 def test_a_broken_table_is_refused_before_any_episode(soccer_tables: Path, tmp_path: Path) -> None:
     for table in soccer_tables.iterdir():
         (tmp_path / table.name).symlink_to(table)
-    broken = tmp_path / "step_left_retimed.table.npz"
+    broken = tmp_path / "step_left_dynamic.table.npz"
     broken.unlink()
     broken.write_text("not a table\n")
     out = tmp_path / "figures.json"

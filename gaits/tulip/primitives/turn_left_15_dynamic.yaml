@@ -11,6 +11,6 @@ walk:
   turn_deg: 7.5
   lift_height_m: 0.03
   com_height_m: 0.61
-  step_period_s: 0.5
+  step_period_s: 0.4
   double_support_fraction: 0.06
-  durations_s: {initial: 0.5, final: 0.5}
+  durations_s: {initial: 0.4, final: 0.4}
