@@ -40,8 +40,17 @@ DEFAULT_GAITS = (
     "kick_right",
 )
 """The tables the strategy chooses from: the motion primitives, the long walk and turns, the kicks."""
-DYNAMIC_ONLY_GAITS = ("walk_forward_medium",)
-"""Dynamic gaits without a static version, chosen from when their table `<gait>_dynamic` is there."""
+DYNAMIC_ONLY_GAITS = (
+    "walk_forward_medium",
+    "side_step_left",
+    "side_step_right",
+    "walk_diagonal_left",
+    "walk_diagonal_right",
+    "walk_backward",
+)
+"""Dynamic gaits the strategy also chooses from when their table `<gait>_dynamic` is there: longer
+moves than the primitives (1 m forward, 0.2 m sideways, 0.5 m diagonally, 1 m backward) that the
+static tables were too slow for (the first has no static version)."""
 KICKS = ("kick_left", "kick_right")
 RETIMED_GAITS = tuple(gait for gait in DEFAULT_GAITS if gait not in KICKS)
 """The gaits played retimed. The kicks keep their designed timing: retiming slows their kick phase from

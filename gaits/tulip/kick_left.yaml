@@ -11,4 +11,4 @@ kick:
   lift_height_m: 0.05
   kick_height_m: 0.04
   com_height_m: 0.62
-  durations_s: {initial: 1.0, backswing: 1.0, kick: 0.35, retract: 0.7, place: 0.8, final: 1.0}
+  durations_s: {initial: 1.0, backswing: 1.0, kick: 0.35, retract: 0.6, place: 0.6, final: 1.0}
