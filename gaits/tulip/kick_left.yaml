@@ -7,7 +7,7 @@ mirror: true
 kick:
   foot: right
   backswing_m: 0.08
-  reach_m: 0.18
+  reach_m: 0.20
   lift_height_m: 0.05
   kick_height_m: 0.04
   com_height_m: 0.62
