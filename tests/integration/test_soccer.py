@@ -1,6 +1,6 @@
 """The dribble-and-kick challenge end to end in MuJoCo (`gaitlab episodes`, runtime/sim/simulated_episode.py).
 
-Every episode plays the retimed joint tables with PD and gravity compensation on the field scene, with
+Every episode plays the dynamic joint tables with PD and their inverse dynamics on the field scene, with
 the simulated ball; vision runs on the rendered head-camera frames, the particle filter and the ball
 filter on the detections, and the strategy picks the next table from the world model alone. The
 episodes run in the CLI's worker processes (MUJOCO_GL=egl), so that this process's mujoco import does
@@ -60,7 +60,10 @@ def test_attacker_scores_from_random_starts_without_falling(attacker_run: dict[s
     episodes = attacker_run["episodes"]
     assert len(episodes) == EPISODES
     goals = [e for e in episodes if e["outcome"] == "goal"]
-    assert len(goals) >= 8, [(e["index"], e["outcome"], round(e["time_s"])) for e in episodes]
+    # issue 15's bars with the dynamic gaits: every episode scores (as with the static gaits), and
+    # the median time to a goal is at most 120 s (271–675 s with the retimed static gaits)
+    assert len(goals) == EPISODES, [(e["index"], e["outcome"], round(e["time_s"])) for e in episodes]
+    assert np.median([e["time_s"] for e in goals]) <= 120.0, [round(e["time_s"]) for e in goals]
     assert not any(e["outcome"] in ("fell", "own_goal") for e in episodes)
     assert attacker_run["done"].returncode == 0
     assert f"scored {len(goals)} of {EPISODES} within {TIME_LIMIT_S:.0f} s" in attacker_run["done"].stdout
