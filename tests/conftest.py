@@ -40,7 +40,14 @@ def exported_tables(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def soccer_tables(exported_tables: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
     """The strategy's tables: the dynamic versions of its gaits where they exist, the others retimed
     (`gaitlab retime`), the kicks and the standing table."""
-    from gaitlab.episodes import DYNAMIC, DYNAMIC_ONLY_GAITS, KICKS, RETIMED_GAITS, gait_sources, gaits_to_retime
+    from gaitlab.episodes import (
+        DYNAMIC,
+        DYNAMIC_ONLY_GAITS,
+        KICKS,
+        RETIMED_GAITS,
+        gait_sources,
+        gaits_to_retime,
+    )
 
     out = tmp_path_factory.mktemp("soccer_tables")
     static = gaits_to_retime(exported_tables)

@@ -78,9 +78,7 @@ def separating_gap_m(a_xy_m: np.ndarray, b_xy_m: np.ndarray) -> np.ndarray:
     """Separating-axis gap between convex polygons a and b, both (n, k, 2), pairwise per row [m]:
     positive when they are apart (a lower bound of their distance), negative when they overlap."""
     following = [np.r_[1 : polygon.shape[1], 0] for polygon in (a_xy_m, b_xy_m)]
-    edges = np.concatenate(
-        [a_xy_m[:, following[0]] - a_xy_m, b_xy_m[:, following[1]] - b_xy_m], axis=1
-    )
+    edges = np.concatenate([a_xy_m[:, following[0]] - a_xy_m, b_xy_m[:, following[1]] - b_xy_m], axis=1)
     length = np.hypot(edges[..., 0], edges[..., 1])
     normal_x, normal_y = (-edges[..., 1] / length)[..., None], (edges[..., 0] / length)[..., None]
     # projections of every corner on every edge normal (n, axes, corners); broadcasting beats einsum
