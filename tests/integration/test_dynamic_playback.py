@@ -52,7 +52,7 @@ def test_dynamic_gait_meets_the_bars(name: str, exported_tables: Path, tulip: Ro
     assert abs(result.heading_change_rad - dyaw) <= HEADING_BAR_RAD
     if name == "walk_forward_dynamic":
         assert np.linalg.norm(got) >= 3.0 and np.linalg.norm(got) / duration >= 0.35
-    if name.startswith("turn_"):
+    if name in ("turn_left_dynamic", "turn_right_dynamic"):
         assert abs(dyaw) == pytest.approx(np.pi / 2) and duration <= 6.0
-    if name.startswith("side_step_"):
+    if name in ("side_step_left_dynamic", "side_step_right_dynamic"):
         assert abs(dy) == pytest.approx(0.2, abs=1e-3) and duration <= 3.0
