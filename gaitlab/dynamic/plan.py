@@ -264,9 +264,12 @@ def swing_coefficients(gait: Gait) -> list[np.ndarray]:
     return out
 
 
-def swing_trajectory(gait: Gait, rate_hz: float, settings: PlanSettings) -> Trajectory:
-    """The gait's eq. (2) trajectory with every swing on its polynomial and the CoM at its planned
-    height (module docstring); the CoM's horizontal path is eq. (2)'s until `with_com` puts the plan in."""
+def swing_trajectory(
+    gait: Gait, rate_hz: float, settings: PlanSettings, coefficients: list[np.ndarray] | None = None
+) -> Trajectory:
+    """The gait's eq. (2) trajectory with every swing on its polynomial (`coefficients`, default
+    `swing_coefficients(gait)`) and the CoM at its planned height (module docstring); the CoM's
+    horizontal path is eq. (2)'s until `with_com` puts the plan in."""
     base = sample_phases(gait, rate_hz)
     task, rate = base.task.copy(), base.task_rate.copy()
     task[:, 2], rate[:, 2], _ = com_height(
@@ -275,10 +278,11 @@ def swing_trajectory(gait: Gait, rate_hz: float, settings: PlanSettings) -> Traj
     starts = phase_start_times_s(gait)
     ends = starts + [p.duration_s for p in gait.phases]
     swing = np.r_[np.arange(SWING.start, SWING.stop), np.arange(SWING_RPY.start, SWING_RPY.stop)]
-    for (first, last), coefficients in zip(swing_runs(gait), swing_coefficients(gait), strict=True):
+    runs = swing_runs(gait)
+    for (first, last), polynomial in zip(runs, coefficients or swing_coefficients(gait), strict=True):
         t0, t1 = starts[first], ends[last]
         rows = np.flatnonzero((base.phase_index >= first) & (base.phase_index <= last))
-        value, slope = _evaluate(coefficients, (base.time_s[rows] - t0) / (t1 - t0))
+        value, slope = _evaluate(polynomial, (base.time_s[rows] - t0) / (t1 - t0))
         task[np.ix_(rows, swing)] = value
         rate[np.ix_(rows, swing)] = slope / (t1 - t0)
     return _with_task(base, task, rate)
@@ -327,10 +331,14 @@ class PlannedMotion:
     settings: PlanSettings
     correction_xy_m: np.ndarray
     swings: dict[float, Trajectory] = field(default_factory=dict, compare=False, repr=False)
+    polynomials: list[np.ndarray] = field(default_factory=list, compare=False, repr=False)
+    """The swing polynomials (`swing_coefficients`), computed once for every rate."""
 
     def sample(self, gait: Gait, rate_hz: float) -> Trajectory:
         if rate_hz not in self.swings:
-            self.swings[rate_hz] = swing_trajectory(gait, rate_hz, self.settings)
+            if not self.polynomials:
+                self.polynomials.extend(swing_coefficients(gait))
+            self.swings[rate_hz] = swing_trajectory(gait, rate_hz, self.settings, self.polynomials)
         return with_com(self.swings[rate_hz], self.plan)
 
     def replanned(self, correction_xy_m: np.ndarray) -> PlannedMotion:
