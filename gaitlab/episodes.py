@@ -4,9 +4,10 @@ Each episode builds the field scene with the robot and the ball at a seeded rand
 `runtime.sim.simulated_episode.SimulatedEpisode` (the attacker of the paper's Fig. 4, or the defender)
 until a goal, an own goal, a fall or the time limit. Episodes run on an executor (default: `--jobs` worker processes); one of
 them can be recorded for rerun (`--record`: camera, detections, particle cloud, chosen gaits). The
-joint tables come from `gaitlab export` and `gaitlab retime`: for every gait of `RETIMED_GAITS` the
-retimed table `<gait>_retimed.table.npz` when there is one, else `<gait>.table.npz`; the kicks and the
-standing table as exported.
+joint tables come from `gaitlab export` and `gaitlab retime`: for every gait of `RETIMED_GAITS` its
+dynamic version `<gait>_dynamic.table.npz` when there is one (the fastest), else the retimed table
+`<gait>_retimed.table.npz`, else `<gait>.table.npz`; the kicks and the standing table as exported.
+The strategy picks tables by what they do (their net displacement), whichever their names.
 """
 
 from __future__ import annotations
@@ -39,6 +40,17 @@ DEFAULT_GAITS = (
     "kick_right",
 )
 """The tables the strategy chooses from: the motion primitives, the long walk and turns, the kicks."""
+DYNAMIC_ONLY_GAITS = (
+    "walk_forward_medium",
+    "side_step_left",
+    "side_step_right",
+    "walk_diagonal_left",
+    "walk_diagonal_right",
+    "walk_backward",
+)
+"""Dynamic gaits the strategy also chooses from when their table `<gait>_dynamic` is there: longer
+moves than the primitives (1 m forward, 0.2 m sideways, 0.5 m diagonally, 1 m backward) that the
+static tables were too slow for (the first has no static version)."""
 KICKS = ("kick_left", "kick_right")
 RETIMED_GAITS = tuple(gait for gait in DEFAULT_GAITS if gait not in KICKS)
 """The gaits played retimed. The kicks keep their designed timing: retiming slows their kick phase from
@@ -47,6 +59,7 @@ WRONG_GUESS_STD_M = 0.2
 WRONG_GUESS_STD_RAD = math.radians(10)
 STAND = "stand"
 RETIMED = "_retimed"
+DYNAMIC = "_dynamic"
 SUFFIX = ".table.npz"
 
 
@@ -62,8 +75,14 @@ def gait_sources(robot_gaits: Path, gaits: tuple[str, ...] = DEFAULT_GAITS) -> l
     return sources
 
 
+def gaits_to_retime(folder: Path) -> tuple[str, ...]:
+    """The gaits of `RETIMED_GAITS` without a dynamic table in `folder`: the ones episodes play retimed."""
+    return tuple(gait for gait in RETIMED_GAITS if not (folder / f"{gait}{DYNAMIC}{SUFFIX}").is_file())
+
+
 def find_tables(folder: Path, gaits: tuple[str, ...] = DEFAULT_GAITS) -> dict[str, Path]:
-    """Table file per gait (retimed preferred) plus the standing table, keyed by table name."""
+    """Table file per gait (dynamic preferred, then retimed) plus the standing table, keyed by table
+    name; and the tables of `DYNAMIC_ONLY_GAITS` that are there."""
     if not folder.is_dir():
         raise UsageError(
             f"{folder}: no such folder of joint tables (run `gaitlab export` and `gaitlab retime`)"
@@ -71,13 +90,16 @@ def find_tables(folder: Path, gaits: tuple[str, ...] = DEFAULT_GAITS) -> dict[st
     found: dict[str, Path] = {}
     missing = []
     for gait in (*gaits, STAND):
-        for name in (gait + RETIMED, gait) if gait in RETIMED_GAITS else (gait,):
+        for name in (gait + DYNAMIC, gait + RETIMED, gait) if gait in RETIMED_GAITS else (gait,):
             path = folder / f"{name}{SUFFIX}"
             if path.is_file():
                 found[name] = path
                 break
         else:
             missing.append(gait)
+    for gait in DYNAMIC_ONLY_GAITS:
+        if (path := folder / f"{gait}{DYNAMIC}{SUFFIX}").is_file():
+            found[gait + DYNAMIC] = path
     if missing:
         raise UsageError(
             f"{folder}: no joint table for {', '.join(missing)} (expected <gait>{RETIMED}{SUFFIX} or <gait>{SUFFIX}; "

@@ -7,8 +7,8 @@ mirror: true
 kick:
   foot: right
   backswing_m: 0.08
-  reach_m: 0.16
+  reach_m: 0.20
   lift_height_m: 0.05
   kick_height_m: 0.04
   com_height_m: 0.62
-  durations_s: {initial: 1.5, backswing: 1.2, kick: 0.35, retract: 0.8, place: 1.0, final: 1.5}
+  durations_s: {initial: 1.0, backswing: 1.0, kick: 0.35, retract: 0.6, place: 0.6, final: 1.0}

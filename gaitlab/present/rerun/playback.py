@@ -133,8 +133,10 @@ def log_playback(
             rec,
             f"plots/torque_Nm/{name}",
             time,
-            np.column_stack([log.tau_pd_Nm[rows, i], log.tau_gravity_Nm[rows, i], log.tau_sent_Nm[rows, i]]),
-            ["PD", "gravity", "sent"],
+            np.column_stack(
+                [log.tau_pd_Nm[rows, i], log.tau_feedforward_Nm[rows, i], log.tau_sent_Nm[rows, i]]
+            ),
+            ["PD", "feed-forward", "sent"],
             [ORANGE, GREEN, BLUE],
         )
         constant_lines(
