@@ -1,5 +1,5 @@
 """The simulation checks of `gaitlab check --simulate`: the table, played in MuJoCo through the
-project's own runtime (`play_on_mujoco`: the Player, PD + gravity compensation), does what it plans.
+project's own runtime (`play_on_mujoco`: the Player, PD + the table's feed-forward), does what it plans.
 
 - `sim_table_accepted` (only when it fails): the runtime refuses the table, which is not played;
 - `sim_no_fall`: no fall and no safety event (count, limit 0);

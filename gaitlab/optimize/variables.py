@@ -14,7 +14,15 @@ from ruamel.yaml import YAML
 from gaitlab.errors import OptimizeError
 from gaitlab.phases.gait import Gait
 from gaitlab.phases.load import gait_from_spec
-from gaitlab.phases.schema import KickDurations, KickVariables, PhaseFile, WalkDurations, WalkVariables
+from gaitlab.phases.schema import (
+    DynamicSettings,
+    KickDurations,
+    KickVariables,
+    PhaseFile,
+    Stability,
+    WalkDurations,
+    WalkVariables,
+)
 from runtime.config import FieldPath, YamlDocument
 from runtime.errors import InputError, did_you_mean
 from runtime.maths.profile import cosine_profile
@@ -78,35 +86,37 @@ def variable_path(
     name: str,
     allowed: tuple[str, ...] = POSTURE_VARIABLES,
     verb: tuple[str, str] = ("freed", "free"),
+    dynamic: tuple[str, ...] = (),
 ) -> tuple[str, ...]:
-    """The dotted path `name` of a numeric variable of `spec`'s walk or kick (one of `allowed`, or
-    `durations_s.<phase kind>`), refused at `where` of `document` otherwise."""
+    """The dotted path `name` of a numeric variable of `spec`: `<walk|kick>.<one of allowed>`,
+    `<walk|kick>.durations_s.<phase kind>` or, for a dynamic gait, `dynamic.<one of dynamic>`;
+    refused at `where` of `document` otherwise (the error says what may be given)."""
     block = "walk" if spec.walk is not None else "kick" if spec.kick is not None else None
     path = tuple(name.split("."))
-    if block is None or path[0] != block:
-        raise InputError(
-            [
-                document.problem(
-                    where, f"variables are `{block or 'walk|kick'}.<variable>` paths, found '{name}'"
-                )
-            ]
-        )
-    variables = WalkVariables if block == "walk" else KickVariables
-    fields = set(variables.model_fields)
-    kinds = set((WalkDurations if block == "walk" else KickDurations).model_fields)
-    if path[1:2] == ("durations_s",) and len(path) == 3 and path[2] in kinds:
+    planning = set(DynamicSettings.model_fields).intersection(dynamic)
+    if spec.stability is not Stability.DYNAMIC:
+        planning = set()
+    roots = [root for root, given in ((block, block), ("dynamic", planning)) if given]
+    if path[0] not in roots:
+        offered = " or ".join(f"`{root}.<variable>`" for root in roots) or "`walk|kick.<variable>`"
+        raise InputError([document.problem(where, f"variables are {offered} paths, found '{name}'")])
+    if path[0] == "dynamic":
+        fields, choices, kinds, also = set(DynamicSettings.model_fields), planning, set(), ""
+    else:
+        fields = set((WalkVariables if block == "walk" else KickVariables).model_fields)
+        choices = fields.intersection(allowed)
+        kinds = set((WalkDurations if block == "walk" else KickDurations).model_fields)
+        also = " or durations_s.<phase kind>"
+        if path[1:2] == ("durations_s",) and len(path) == 3 and path[2] in kinds:
+            return path
+    if len(path) == 2 and path[1] in choices:
         return path
-    if len(path) == 2 and path[1] in allowed and path[1] in fields:
-        return path
-    last = path[-1]
     known = kinds if path[1:2] == ("durations_s",) else fields
-    unknown = "" if last in known else f"no such variable{did_you_mean(last, sorted(known))}; "
+    unknown = "" if path[-1] in known else f"no such variable{did_you_mean(path[-1], sorted(known))}; "
     raise InputError(
         [
             document.problem(
-                where,
-                f"'{name}' cannot be {verb[0]} ({unknown}{verb[1]} "
-                f"{', '.join(sorted(fields.intersection(allowed)))} or durations_s.<phase kind>)",
+                where, f"'{name}' cannot be {verb[0]} ({unknown}{verb[1]} {', '.join(sorted(choices))}{also})"
             )
         ]
     )
@@ -121,22 +131,32 @@ def free_variables(spec: PhaseFile, document: YamlDocument) -> list[FreeVariable
     found = []
     for name, (lower, upper) in spec.optimize.free.items():
         where = ("optimize", "free", name)
-        path = variable_path(spec, document, where, name)
-        value = value_at(spec, path)
-        if not isinstance(value, int | float) or isinstance(value, bool):
-            raise InputError(
-                [document.problem(where, f"set '{name}' explicitly in the file to free it (found {value!r})")]
-            )
-        if not lower < upper or not lower <= value <= upper:
-            raise InputError(
-                [
-                    document.problem(
-                        where, f"bounds [{lower}, {upper}] must be increasing and contain the value {value}"
-                    )
-                ]
-            )
-        found.append(FreeVariable(path, float(lower), float(upper), float(value)))
+        variable_path(spec, document, where, name)
+        found.append(free_variable(spec, document, name, lower, upper))
     return found
+
+
+def free_variable(
+    spec: PhaseFile, document: YamlDocument, name: str, lower: float, upper: float
+) -> FreeVariable:
+    """The free variable `name` (a dotted path) with bounds, refused unless the file sets it explicitly
+    and its value lies inside the bounds."""
+    where = ("optimize", "free", name)
+    path = tuple(name.split("."))
+    value = value_at(spec, path)
+    if not isinstance(value, int | float) or isinstance(value, bool):
+        raise InputError(
+            [document.problem(where, f"set '{name}' explicitly in the file to free it (found {value!r})")]
+        )
+    if not lower < upper or not lower <= value <= upper:
+        raise InputError(
+            [
+                document.problem(
+                    where, f"bounds [{lower}, {upper}] must be increasing and contain the value {value}"
+                )
+            ]
+        )
+    return FreeVariable(path, float(lower), float(upper), float(value))
 
 
 @dataclass(frozen=True)

@@ -35,6 +35,8 @@ from runtime.errors import InputError
 
 HEADER = "sweep.json"
 JOURNAL = "journal.jsonl"
+TORQUE_CHECKS = ("static_torque", "joint_torque")
+"""The torque check of a static gait (gravity) and of a dynamic one (inverse dynamics): the peak ratio."""
 
 
 @dataclass(frozen=True)
@@ -75,7 +77,7 @@ def _evaluate(task: VariantTask) -> VariantOutcome:
     report = run_checks(analysis)
     displacement = analysis.trajectory.net_displacement
     distance = math.hypot(displacement.dx_m, displacement.dy_m)
-    torque = next(r for r in report.results if r.name == "static_torque")
+    torque = next(r for r in report.results if r.name in TORQUE_CHECKS)
     record: Record = {
         "status": "pass" if report.passed else "fail",
         "checks": {r.name: r.worst for r in report.results},

@@ -3,7 +3,8 @@
 A spec is strict YAML validated by the models below (errors name file:line:col and field, like phase
 files). Each variable is a dotted path of the base file's walk or kick (`walk.step_length_m`,
 `walk.durations_s.single_support`; the names `gaitlab.optimize.variables` accepts, plus the walk's
-step length, width, direction, turn and step count) and gives `values` (a list), a `range` (start,
+step length, width, direction, turn, step count, step period and double-support fraction, and for a
+`stability: dynamic` gait its `dynamic.*` planning settings) and gives `values` (a list), a `range` (start,
 stop inclusive, step) or `random` draws (a distribution, a count and a seed). The variants are every
 combination of the variables' values, the first variable varying slowest. Every value is validated
 against the phase-file schema here, before anything runs.
@@ -31,8 +32,25 @@ MAX_VALUES = 1000
 """Values one variable may give (a list, a range's steps, a random count)."""
 MAX_VARIANTS = 10_000
 """Variants one sweep may have (the product of the variables' value counts)."""
-SWEEP_VARIABLES = (*POSTURE_VARIABLES, "step_length_m", "step_width_m", "direction_deg", "turn_deg", "steps")
-"""What may be swept besides `durations_s.<phase kind>`."""
+SWEEP_VARIABLES = (
+    *POSTURE_VARIABLES,
+    "step_length_m",
+    "step_width_m",
+    "direction_deg",
+    "turn_deg",
+    "steps",
+    "step_period_s",
+    "double_support_fraction",
+)
+"""What of a walk or kick may be swept besides `durations_s.<phase kind>`."""
+DYNAMIC_SWEEP_VARIABLES = (
+    "zmp_margin_m",
+    "zmp_shift_m",
+    "com_bounce_m",
+    "com_bounce_phase",
+    "max_torque_fraction",
+)
+"""What of a dynamic gait's `dynamic:` planning settings may be swept."""
 INTEGER_VARIABLES = ("steps",)
 RANGE_TOLERANCE = 1e-9
 """A range's stop is included when the last step lands within this fraction of a step of it."""
@@ -182,7 +200,9 @@ def load_sweep(path: Path) -> Sweep:
     count = 1
     for name, variable in spec.variables.items():
         where = ("variables", name)
-        variable_path_ = variable_path(base, document, where, name, SWEEP_VARIABLES, ("swept", "sweep"))
+        variable_path_ = variable_path(
+            base, document, where, name, SWEEP_VARIABLES, ("swept", "sweep"), DYNAMIC_SWEEP_VARIABLES
+        )
         values = _typed(name, variable.all_values())
         _validate_values(document, base_document, name, variable_path_, values)
         count *= len(values)

@@ -19,7 +19,8 @@ from gaitlab.executor import LocalExecutor
 from gaitlab.sweep.journal import Journal
 from gaitlab.sweep.run import run_sweep
 from gaitlab.sweep.spec import MAX_VALUES, MAX_VARIANTS, load_sweep
-from tests.gaitlab.sweeps import GRID, write_spec
+from runtime.errors import InputError
+from tests.gaitlab.sweeps import GRID, STEP_FORWARD, write_spec
 from tests.paths import REPOSITORY
 
 
@@ -186,3 +187,29 @@ def test_robustness_where_asked(tmp_path: Path) -> None:
     assert "robustness" not in records[1]  # refused: nothing to perturb
     table = pq.read_table(tmp_path / "out" / "results.parquet").to_pydict()
     assert table["robustness_rate"] == [robust["rate"], None]
+
+
+def test_a_dynamic_gait_sweeps_its_timing_and_planning_settings(tmp_path: Path) -> None:
+    """Variants of the dynamic step_forward over the step period and the CoM bounce: each variant's file
+    carries its values and is checked as a dynamic gait; `dynamic.*` is refused for a static base."""
+    base = STEP_FORWARD.with_name("step_forward_dynamic.yaml")
+    spec = tmp_path / "dynamic.yaml"
+    spec.write_text(
+        f"base: {base}\ntables: none\nvariables:\n"
+        "  walk.step_period_s: {values: [0.4, 0.5]}\n"
+        "  dynamic.com_bounce_m: {values: [0.0, 0.01]}\n"
+    )
+    sweep = load_sweep(spec)
+    records = run_sweep(sweep, tmp_path / "out", LocalExecutor(2))
+    assert [r["status"] for r in records] == ["pass"] * 4, [r.get("error") for r in records]
+    # initial 0.4 s + two swings of (1 − 0.06) period + one transfer of 0.06 period + final 0.4 s
+    expected = [0.8 + 2 * 0.94 * period + 0.06 * period for period in (0.4, 0.4, 0.5, 0.5)]
+    assert [r["duration_s"] for r in records] == pytest.approx(expected)
+    assert "joint_torque" in records[0]["checks"]  # checked as a dynamic gait
+    assert records[0]["checks"] != records[1]["checks"]  # the bounce was planned
+    text = sweep.variant_text(3)
+    assert "step_period_s: 0.5" in text and "com_bounce_m: 0.01" in text
+    static = write_spec(tmp_path / "static", "  dynamic.com_bounce_m: {values: [0.01]}\n")
+    with pytest.raises(InputError) as refused:
+        load_sweep(static)
+    assert "variables are `walk.<variable>` paths, found 'dynamic.com_bounce_m'" in str(refused.value)
