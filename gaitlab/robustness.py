@@ -1,15 +1,23 @@
 """Monte Carlo robustness: how often a table survives perturbations drawn at random, with a 95 %
 Wilson interval per gait and per perturbation.
 
-The perturbations themselves are the harness's (issue 14, `runtime/sim/`): this module takes them
-through a small interface, `PerturbationKind` (the parameters it takes, and `play`: one MuJoCo
-playback of the tables under one perturbation, returning the Player's `PlaybackResult`), found in a
-harness module's `KINDS` mapping (name -> kind); a trial survives when it neither falls nor ends
-more than 0.10 m or 15 deg off the plan.
-A perturbation set file (strict YAML, `PerturbationSetFile`) names the harness module and, per
-perturbation, its kind and a distribution for each parameter. Trials are drawn from one seed, so a
-run is reproducible; they run on any executor, a chunk of trials of one table per task (the table's
-bytes travel once per chunk, not per trial).
+The perturbations themselves are a harness's (issue 14's, in `runtime/sim/`, which imports nothing of
+gaitlab). This module takes them through one small interface, stable for harnesses to implement:
+
+- a harness is a module with a mapping `KINDS` (kind name -> `PerturbationKind`);
+- a `PerturbationKind` has `parameters` (the names of the values a trial draws, SI units and
+  radians: a push's `force_N`, `direction_rad`, `time_fraction`) and
+  `play(robot, tables, parameters, seed)`: one MuJoCo playback of the tables under those values
+  (`seed` for whatever else the kind draws itself, such as sensor noise), returning the Player's
+  `PlaybackResult`;
+- gaitlab judges the result (`outcome_of`): a trial survives when it neither falls nor ends more than
+  0.10 m or 15 deg off the plan.
+
+A variant of the controller (the stabilizer on or off) is another kind or another harness module. A
+perturbation set file (strict YAML, `PerturbationSetFile`; docs/monte-carlo.md) names the harness and,
+per perturbation, its kind and a distribution for each parameter. Trials are drawn from one seed, so
+a run is reproducible; they run on any executor, a chunk of trials of one table per task (the
+table's bytes travel once per chunk, not per trial).
 """
 
 from __future__ import annotations
@@ -87,13 +95,14 @@ def outcome_of(result: PlaybackResult, tables: list[JointTable]) -> TrialOutcome
 class PerturbationKind(Protocol):
     """One kind of perturbation of the harness (on-board types only: the harness lives in
     runtime/sim/ and imports nothing of gaitlab): its parameters (SI units and radians, e.g. a push's
-    `force_N`, `direction_rad`, `time_fraction`) and one MuJoCo playback under given values."""
+    `force_N`, `direction_rad`, `time_fraction`) and one MuJoCo playback under given values (`seed`:
+    of what the kind draws itself, e.g. sensor noise)."""
 
     @property
     def parameters(self) -> tuple[str, ...]: ...
 
     def play(
-        self, robot: Robot, tables: list[JointTable], parameters: Mapping[str, float]
+        self, robot: Robot, tables: list[JointTable], parameters: Mapping[str, float], seed: int
     ) -> PlaybackResult: ...
 
 
@@ -150,8 +159,20 @@ class PerturbationSet:
 
 
 def harness_kinds(module: str) -> Mapping[str, PerturbationKind]:
-    """The `KINDS` of a harness module (ImportError when it is not installed)."""
-    kinds: Mapping[str, PerturbationKind] = importlib.import_module(module).KINDS
+    """The `KINDS` of a harness module: ImportError when it cannot be imported, TypeError naming the
+    first entry that is not a `PerturbationKind`."""
+    kinds = getattr(importlib.import_module(module), "KINDS", None)
+    if not isinstance(kinds, Mapping):
+        raise TypeError(f"{module} has no KINDS mapping of perturbation kinds")
+    for name, kind in kinds.items():
+        parameters = getattr(kind, "parameters", None)
+        if not (
+            isinstance(parameters, tuple) and all(isinstance(p, str) for p in parameters)
+        ) or not callable(getattr(kind, "play", None)):
+            raise TypeError(
+                f"{module}.KINDS['{name}'] is not a perturbation kind: it needs `parameters` (a tuple of "
+                "names) and `play(robot, tables, parameters, seed)` (gaitlab.robustness.PerturbationKind)"
+            )
     return kinds
 
 
@@ -172,11 +193,11 @@ def perturbation_set(
     spec = validate(PerturbationSetFile, set_document)
     try:
         kinds = harness_kinds(spec.harness)
-    except ImportError as error:
+    except (ImportError, TypeError) as error:
         raise InputError(
             [
                 set_document.problem(
-                    ("harness",), f"cannot import the perturbation harness '{spec.harness}': {error}"
+                    ("harness",), f"cannot use the perturbation harness '{spec.harness}': {error}"
                 )
             ]
         ) from None
@@ -215,6 +236,8 @@ class Trial:
     perturbation: str
     kind: str
     parameters: tuple[tuple[str, float], ...]
+    seed: int
+    """Handed to the kind's `play` (from the run's seed and the trial's index)."""
 
 
 def draw_trials(perturbations: PerturbationSet, trials: int, seed: int) -> list[Trial]:
@@ -226,7 +249,8 @@ def draw_trials(perturbations: PerturbationSet, trials: int, seed: int) -> list[
         name = names[index % len(names)]
         spec = perturbations.perturbations[name]
         values = tuple((p, float(d.draw(rng, 1)[0])) for p, d in sorted(spec.parameters.items()))
-        drawn.append(Trial(index, name, spec.kind, values))
+        own = int(np.random.SeedSequence([seed, index]).generate_state(1)[0])
+        drawn.append(Trial(index, name, spec.kind, values, own))
     return drawn
 
 
@@ -266,7 +290,7 @@ def run_batch(batch: TrialBatch) -> list[TrialResult]:
         TrialResult(
             batch.gait,
             trial,
-            outcome_of(kinds[trial.kind].play(robot, [table], dict(trial.parameters)), [table]),
+            outcome_of(kinds[trial.kind].play(robot, [table], dict(trial.parameters), trial.seed), [table]),
         )
         for trial in batch.trials
     ]

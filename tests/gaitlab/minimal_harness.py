@@ -29,7 +29,9 @@ def _own_sim(robot: Robot) -> MujocoSim:
 class TorsoMass:
     parameters: tuple[str, ...] = ("scale",)
 
-    def play(self, robot: Robot, tables: list[JointTable], parameters: Mapping[str, float]) -> PlaybackResult:
+    def play(
+        self, robot: Robot, tables: list[JointTable], parameters: Mapping[str, float], seed: int
+    ) -> PlaybackResult:
         sim = _own_sim(robot)
         sim.model.body_mass[sim.model.body(robot.description.base_link).id] *= parameters["scale"]
         return play_on(robot, sim, tables, None, ground_truth=sim.ground_truth)
@@ -39,7 +41,9 @@ class TorsoMass:
 class FloorFriction:
     parameters: tuple[str, ...] = ("scale",)
 
-    def play(self, robot: Robot, tables: list[JointTable], parameters: Mapping[str, float]) -> PlaybackResult:
+    def play(
+        self, robot: Robot, tables: list[JointTable], parameters: Mapping[str, float], seed: int
+    ) -> PlaybackResult:
         sim = _own_sim(robot)
         sim.model.geom_friction[:, 0] *= parameters["scale"]
         return play_on(robot, sim, tables, None, ground_truth=sim.ground_truth)

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import json
 import math
+import sys
+import types
 from pathlib import Path
 
 import numpy as np
@@ -64,6 +66,7 @@ def test_trials_are_drawn_from_the_seed_in_turn(tmp_path: Path) -> None:
     assert [t.perturbation for t in trials] == ["heavy_torso", "slippery"] * 4
     assert draw_trials(perturbations, 8, seed=3) == trials
     assert draw_trials(perturbations, 8, seed=4) != trials
+    assert len({t.seed for t in trials}) == 8  # each trial's own seed, for what its kind draws itself
     scales = np.array([dict(t.parameters)["scale"] for t in trials])
     assert np.all((scales[::2] >= 1.0) & (scales[::2] <= 2.6)) and np.all(
         (scales[1::2] >= 0.5) & (scales[1::2] <= 1.0)
@@ -92,13 +95,22 @@ def test_trials_are_drawn_from_the_seed_in_turn(tmp_path: Path) -> None:
         (
             "tests.gaitlab.minimal_harness",
             "no.such.harness",
-            "harness: cannot import the perturbation harness 'no.such.harness'",
+            "harness: cannot use the perturbation harness 'no.such.harness': No module named 'no'",
+        ),
+        ("tests.gaitlab.minimal_harness", "tests.gaitlab.tasks", "tests.gaitlab.tasks has no KINDS mapping"),
+        (
+            "tests.gaitlab.minimal_harness",
+            "tests.gaitlab.not_a_harness",
+            "tests.gaitlab.not_a_harness.KINDS['torso_mass'] is not a perturbation kind",
         ),
     ],
 )
 def test_bad_perturbation_sets_are_refused_where_they_are_wrong(
-    tmp_path: Path, old: str, new: str, expected: str
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, old: str, new: str, expected: str
 ) -> None:
+    not_a_harness = types.ModuleType("tests.gaitlab.not_a_harness")
+    not_a_harness.KINDS = {"torso_mass": KINDS["torso_mass"].parameters}  # type: ignore[attr-defined]
+    monkeypatch.setitem(sys.modules, not_a_harness.__name__, not_a_harness)
     path = write_set(tmp_path, SET.replace(old, new))
     with pytest.raises(InputError) as error:
         perturbation_set(str(path))
@@ -116,7 +128,8 @@ def test_trials_on_an_executor_are_the_direct_playbacks(
     results = run_trials(LocalExecutor(2), tasks)
     table = read_table(path)
     direct = [
-        outcome_of(KINDS[t.kind].play(tulip, [table], dict(t.parameters)), [table]).survived for t in trials
+        outcome_of(KINDS[t.kind].play(tulip, [table], dict(t.parameters), t.seed), [table]).survived
+        for t in trials
     ]
     assert [r.outcome.survived for r in results] == direct
     rows = {row.perturbation: row for row in survival(results)}

@@ -5,10 +5,6 @@ from __future__ import annotations
 
 import csv
 import json
-import signal
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import pyarrow.parquet as pq
@@ -20,8 +16,14 @@ from gaitlab.sweep.journal import Journal
 from gaitlab.sweep.run import run_sweep
 from gaitlab.sweep.spec import MAX_VALUES, MAX_VARIANTS, load_sweep
 from runtime.errors import InputError
-from tests.gaitlab.sweeps import GRID, STEP_FORWARD, write_spec
-from tests.paths import REPOSITORY
+from tests.gaitlab.sweeps import (
+    GRID,
+    LIFTS,
+    STEP_FORWARD,
+    assert_resumed_without_redoing,
+    killed_mid_sweep,
+    write_spec,
+)
 
 
 def test_variants_are_the_product_of_the_values_first_varying_slowest(tmp_path: Path) -> None:
@@ -77,28 +79,12 @@ def test_a_torn_last_line_is_cut_and_a_record_is_written_once(tmp_path: Path) ->
 
 
 def test_resume_after_killing_the_driver_redoes_nothing(tmp_path: Path) -> None:
-    spec = write_spec(tmp_path, "  walk.lift_height_m: {range: {start: 0.02, stop: 0.05, step: 0.005}}\n")
-    out = tmp_path / "out"
-    command = [sys.executable, "-m", "gaitlab", "sweep", str(spec), "--out", str(out), "--jobs", "1"]
-    driver = subprocess.Popen(command, cwd=REPOSITORY, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    journal = out / "journal.jsonl"
-    deadline = time.monotonic() + 300
-    while time.monotonic() < deadline and driver.poll() is None:
-        if journal.exists() and len(journal.read_text().splitlines()) >= 2:
-            break
-        time.sleep(0.05)
-    driver.send_signal(signal.SIGKILL)
-    driver.wait()
-    before = {json.loads(line)["index"]: line for line in journal.read_text().splitlines()}
+    spec, out = write_spec(tmp_path, LIFTS), tmp_path / "out"
+    before = killed_mid_sweep(spec, out, ["--jobs", "1"])
     assert 2 <= len(before) < 7, f"the driver was killed after {len(before)} of 7 variants"
     assert not (out / "results.csv").exists()
-    code = main(["sweep", str(spec), "--out", str(out), "--resume"])
-    assert code == 0
-    after = journal.read_text().splitlines()
-    indices = [json.loads(line)["index"] for line in after]
-    assert sorted(indices) == list(range(7))  # every variant once
-    assert after[: len(before)] == list(before.values())  # the finished ones kept, not redone
-    assert (out / "results.csv").is_file()
+    assert main(["sweep", str(spec), "--out", str(out), "--resume"]) == 0
+    assert_resumed_without_redoing(out, before, 7)
 
 
 def _refused(tmp_path: Path, capsys: pytest.CaptureFixture[str], variables: str, extra: str = "") -> str:

@@ -1,6 +1,7 @@
 """A two-node Ray cluster on this machine (`ray.cluster_utils.Cluster`: a head and a worker node of one
-CPU each, on loopback), started and stopped here: the tasks of one fan-out run on both nodes, and a
-sweep driven through its address gives the results it gives on the local pool."""
+CPU each), started and stopped here: the tasks of one fan-out run on both nodes, a sweep driven
+through its address gives the results it gives on the local pool, and a sweep whose driver is killed
+mid-way is finished by `--resume` on the cluster without redoing what was journaled."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from gaitlab.cli import main
-from tests.gaitlab.sweeps import GRID, write_spec
+from tests.gaitlab.sweeps import GRID, LIFTS, assert_resumed_without_redoing, killed_mid_sweep, write_spec
 from tests.gaitlab.tasks import Job, node
 
 
@@ -55,3 +56,18 @@ def test_a_sweep_on_the_cluster_gives_the_local_results(cluster: str, tmp_path: 
     assert (tmp_path / "local" / "results.csv").read_bytes() == (
         tmp_path / "ray" / "results.csv"
     ).read_bytes()
+
+
+def test_resume_on_the_cluster_after_killing_the_driver_redoes_nothing(cluster: str, tmp_path: Path) -> None:
+    import ray
+
+    spec, out = write_spec(tmp_path, LIFTS), tmp_path / "out"
+    on_cluster = ["--executor", "ray", "--address", cluster]
+    before = killed_mid_sweep(spec, out, on_cluster)
+    assert 2 <= len(before) < 7, f"the driver was killed after {len(before)} of 7 variants"
+    try:
+        code = main(["sweep", str(spec), "--out", str(out), "--resume", *on_cluster])
+    finally:
+        ray.shutdown()
+    assert code == 0
+    assert_resumed_without_redoing(out, before, 7)

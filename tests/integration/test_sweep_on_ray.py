@@ -18,7 +18,7 @@ from gaitlab.distributed import RayExecutor
 from gaitlab.executor import LocalExecutor
 from gaitlab.sweep.run import run_sweep
 from gaitlab.sweep.spec import load_sweep
-from tests.gaitlab.sweeps import GRID, write_spec
+from tests.gaitlab.sweeps import GRID, LIFTS, write_spec
 
 WORKER_TITLE = "ray::run_variant"
 """The process title of a Ray worker while it runs a sweep's variant."""
@@ -61,7 +61,7 @@ def _kill_one_worker(stop: threading.Event, killed: list[int]) -> None:
 
 
 def test_a_killed_worker_loses_no_result(ray_instance: None, tmp_path: Path) -> None:
-    spec = write_spec(tmp_path, "  walk.lift_height_m: {range: {start: 0.02, stop: 0.05, step: 0.005}}\n")
+    spec = write_spec(tmp_path, LIFTS)
     sweep = load_sweep(spec)
     stop, killed = threading.Event(), []
     killer = threading.Thread(target=_kill_one_worker, args=(stop, killed))
