@@ -2,11 +2,17 @@
 workers on the local pool and on Ray (a local instance of as many CPUs), for sweep variants of
 step_forward (about 0.1 s of work each once warm) and for empty tasks, whose rate gives each engine's per-task
 overhead. Each engine is warmed up first (Ray's workers load the compiled CasADi functions once).
-Run with `make bench`; absolute figures vary with the load of the machine, the ratios less."""
+Run with `make bench`; absolute figures vary with the load of the machine, the ratios less, but on a
+machine shared with other work (the load average is printed) the Ray / local ratios also measure the
+scheduler: with autogroup scheduling (`/proc/sys/kernel/sched_autogroup_enabled`) every Ray worker is
+a session of its own with its own share of the CPUs, while the local pool's workers share the
+driver's, so under load Ray gets more CPU time than the local pool for the same work. Only figures
+of an idle machine compare the engines."""
 
 from __future__ import annotations
 
 import logging
+import os
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -53,7 +59,7 @@ def test_throughput_local_pool_against_ray(tmp_path: Path) -> None:
             rates[("ray", workers, "empty")] = _rate(RayExecutor(), run, empty)  # type: ignore[arg-type]
         finally:
             ray.shutdown()
-    print()
+    print(f"\nload average (1, 5, 15 min) at the end: {', '.join(f'{x:.1f}' for x in os.getloadavg())}")
     for (engine, workers, kind), rate in rates.items():
         print(f"{engine:5s} {workers} worker(s) {kind:8s}: {rate:8.1f} tasks/s")
 

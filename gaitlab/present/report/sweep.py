@@ -104,7 +104,7 @@ def _passing_table(sweep: Sweep, records: Sequence[Record]) -> str:
     extra = "<th>survival (95 %)</th>" if robust else ""
     return (
         f"<table><tr><th>variant</th>{head}<th>speed [mm/s]</th><th>duration [s]</th>"
-        f"<th>static margin [mm]</th><th>peak static torque</th>{extra}</tr>\n"
+        f"<th>static margin [mm]</th><th>peak torque / limit</th>{extra}</tr>\n"
         + "\n".join(rows)
         + "\n</table>"
     )
