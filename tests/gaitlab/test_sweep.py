@@ -5,13 +5,16 @@ from __future__ import annotations
 
 import csv
 import json
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
 from pathlib import Path
+from typing import TypeVar
 
 import pyarrow.parquet as pq
 import pytest
 
 from gaitlab.cli import main
-from gaitlab.executor import LocalExecutor
+from gaitlab.executor import LocalExecutor, WorkerLostError
 from gaitlab.sweep.journal import Journal
 from gaitlab.sweep.run import run_sweep
 from gaitlab.sweep.spec import MAX_VALUES, MAX_VARIANTS, load_sweep
@@ -24,6 +27,9 @@ from tests.gaitlab.sweeps import (
     killed_mid_sweep,
     write_spec,
 )
+
+T = TypeVar("T")
+R = TypeVar("R")
 
 
 def test_variants_are_the_product_of_the_values_first_varying_slowest(tmp_path: Path) -> None:
@@ -199,3 +205,23 @@ def test_a_dynamic_gait_sweeps_its_timing_and_planning_settings(tmp_path: Path) 
     with pytest.raises(InputError) as refused:
         load_sweep(static)
     assert "variables are `walk.<variable>` paths, found 'dynamic.com_bounce_m'" in str(refused.value)
+
+
+def test_a_variant_whose_worker_always_died_is_recorded_once_as_an_error(tmp_path: Path) -> None:
+    """An executor that runs every variant but the second and then reports it lost (as both engines do
+    once its retries are spent): the sweep ends, and that variant is journaled once with the error."""
+
+    @dataclass(frozen=True)
+    class LosesTheSecond:
+        def map_unordered(self, function: Callable[[T], R], tasks: Sequence[T]) -> Iterator[tuple[int, R]]:
+            for index, task in enumerate(tasks):
+                if index != 1:
+                    yield index, function(task)
+            raise WorkerLostError([1], 3, "killed by the test")
+
+    sweep = load_sweep(write_spec(tmp_path, "  walk.lift_height_m: {values: [0.03, 0.04, 0.05]}\n"))
+    records = run_sweep(sweep, tmp_path / "out", LosesTheSecond())
+    assert [r["status"] for r in records] == ["pass", "error", "pass"]
+    assert records[1]["error"] == "worker died 3 time(s): killed by the test"
+    lines = (tmp_path / "out" / "journal.jsonl").read_text().splitlines()
+    assert sorted(json.loads(line)["index"] for line in lines) == [0, 1, 2]
