@@ -59,8 +59,11 @@ def compiled(function: ca.Function) -> ca.Function:
             subprocess.run(
                 [compiler, *COMPILER_FLAGS, str(source), "-o", str(partial)], check=True, capture_output=True
             )
-            shutil.move(partial, library.with_suffix(".so.tmp"))
-            os.replace(library.with_suffix(".so.tmp"), library)
+            # A name of this process's own: processes that compile the same function at once
+            # (worker pools, parallel tests) each rename a whole library into place.
+            staged = library.with_name(f"{library.name}.{os.getpid()}.tmp")
+            shutil.move(partial, staged)
+            os.replace(staged, library)
     return ca.external(function.name(), str(library))
 
 
