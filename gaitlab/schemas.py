@@ -8,12 +8,14 @@ from pydantic import BaseModel
 
 from gaitlab.phases.schema import PhaseFile
 from runtime.robot.description import RobotDescription
+from runtime.robot.description_v2 import RobotDescriptionV2
 from runtime.soccer.field import FieldDescription
 from runtime.soccer.vision import VisionConfig
 
 SCHEMAS: dict[str, type[BaseModel]] = {
     "phase-file": PhaseFile,
     "robot": RobotDescription,
+    "robot-v2": RobotDescriptionV2,
     "field": FieldDescription,
     "vision": VisionConfig,
 }

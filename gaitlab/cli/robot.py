@@ -1,8 +1,10 @@
-"""`gaitlab robot info ROBOT`: the summary of a robot a designer checks first."""
+"""`gaitlab robot info ROBOT` and `gaitlab robot init URDF`: a robot's summary, and a robot.yaml
+proposed from its URDF alone."""
 
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 from gaitlab.cli.common import Subcommands
 from gaitlab.cli.exit_codes import EXIT_OK
@@ -15,6 +17,15 @@ def register(commands: Subcommands) -> None:
     info = robot.add_parser("info", help="mass, height, DoF, limits and the standing support polygon")
     info.add_argument("robot", help="robot name (folder under robots/) or a robot folder")
     info.set_defaults(run=run_info)
+    init = robot.add_parser("init", help="propose a robot.yaml from a robot's own URDF (docs/robots.md)")
+    init.add_argument("urdf", type=Path, metavar="URDF")
+    init.add_argument("--name", required=True, help="robot name (lower case, as its folder)")
+    init.add_argument("--out", type=Path, required=True, help="robot folder to write robot.yaml into")
+    init.add_argument("--force", action="store_true", help="overwrite an existing robot.yaml")
+    init.add_argument(
+        "--knee-bend-deg", type=float, default=30.0, help="standing knee bend [deg] (default 30)"
+    )
+    init.set_defaults(run=run_init)
 
 
 def run_info(args: argparse.Namespace) -> int:
@@ -22,4 +33,14 @@ def run_info(args: argparse.Namespace) -> int:
     from runtime.robot.model import load_robot
 
     print(format_robot_info(load_robot(args.robot)))
+    return EXIT_OK
+
+
+def run_init(args: argparse.Namespace) -> int:
+    from gaitlab.robot_init import robot_init
+
+    path, questions = robot_init(args.urdf, args.name, args.out, args.force, args.knee_bend_deg)
+    print(f"wrote {path}")
+    for question in questions:
+        print(f"  fill in: {question}")
     return EXIT_OK

@@ -13,7 +13,10 @@ from gaitlab.cli.exit_codes import EXIT_OK
 def register(commands: Subcommands) -> None:
     schema = commands.add_parser("schema", help="print the JSON Schema of phase files (or robot.yaml)")
     schema.add_argument(
-        "kind", nargs="?", default="phase-file", choices=["phase-file", "robot", "field", "vision"]
+        "kind",
+        nargs="?",
+        default="phase-file",
+        choices=["phase-file", "robot", "robot-v2", "field", "vision"],
     )
     schema.add_argument("--out", type=Path, help="write every schema into this folder instead")
     schema.set_defaults(run=run)

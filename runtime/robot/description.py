@@ -18,6 +18,9 @@ from pydantic import Field, StrictInt
 from runtime.config import NonNegativeReal, PositiveReal, Real, StrictModel, Vector2
 from runtime.robot.side import Side
 
+LIMIT_AGREEMENT = 0.02
+"""Largest relative difference allowed between URDF effort/velocity and the derived limits."""
+
 
 class Motor(StrictModel):
     """A motor type's data-sheet values (one winding)."""

@@ -18,6 +18,7 @@ from runtime import resources
 from runtime.config import YamlDocument, load_yaml, validate
 from runtime.errors import ConfigurationError, InputError, Problem, did_you_mean
 from runtime.robot.description import (
+    LIMIT_AGREEMENT,
     RobotDescription,
     armature_kgm2,
     continuous_torque_Nm,
@@ -35,8 +36,6 @@ LEG_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_
 
 CONTROL_PERIOD_S = 0.001
 """Period of the on-board control loop [s] (1 kHz): the rate of joint tables and of MuJoCo's step."""
-LIMIT_AGREEMENT = 0.02
-"""Largest relative difference allowed between URDF effort/velocity and the derived limits."""
 
 
 def leg_joint_names(side: Side) -> tuple[str, ...]:

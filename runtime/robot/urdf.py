@@ -223,59 +223,17 @@ def _check_joint(c: _Collector, joint: XmlElement, links: dict[str, XmlElement])
 
 
 def read_urdf(path: Path) -> UrdfInfo:
-    """Validate a URDF and return what it declares. Raises `InputError` listing every fault."""
-    root = parse_xml(path)
-    c = _Collector(path)
-    if root.tag != "robot":
-        raise InputError.single(
-            path, f"root element must be <robot>, found <{root.tag}>", root.line, root.column
-        )
-    links: dict[str, XmlElement] = {}
-    for link in root.find_all("link"):
-        name = link.attributes.get("name", "")
-        if not name:
-            c.add(link, "link", "missing attribute 'name'")
-        elif name in links:
-            c.add(link, f"link[{name}]", f"duplicate link name (first at line {links[name].line})")
-        else:
-            links[name] = link
-            _check_inertial(c, link, name)
-    joints: dict[str, UrdfJoint] = {}
-    parent_of: dict[str, str] = {}
-    for element in root.find_all("joint"):
-        joint = _check_joint(c, element, links)
-        if joint is None:
-            continue
-        if joint.name in joints:
-            c.add(
-                element,
-                f"joint[{joint.name}]",
-                f"duplicate joint name (first at line {joints[joint.name].line})",
-            )
-            continue
-        if joint.child in parent_of:
-            c.add(
-                element,
-                f"joint[{joint.name}]",
-                f"link '{joint.child}' already has parent '{parent_of[joint.child]}'",
-            )
-            continue
-        joints[joint.name] = joint
-        parent_of[joint.child] = joint.parent
-    roots = [name for name in links if name not in parent_of]
-    if not c.problems and len(roots) != 1:
-        c.add(
-            root,
-            "robot",
-            f"expected one root link, found {len(roots)}: {', '.join(roots) or 'none (a cycle)'}",
-        )
-    if c.problems:
-        raise InputError(c.problems)
-    return UrdfInfo(
-        path,
-        root.attributes.get("name", ""),
-        tuple(links),
-        joints,
-        roots[0],
-        {n: e.line for n, e in links.items()},
-    )
+    """Validate a URDF and return what it declares. Raises `InputError` listing every fault.
+
+    The reading is `runtime.robot.urdf_tree.read_urdf_tree` (which accepts massless frame links);
+    this keeps the summary the loader of robot.yaml version 1 uses.
+    """
+    from runtime.robot.urdf_tree import read_urdf_tree  # urdf_tree builds on this module's checks
+
+    tree = read_urdf_tree(path)
+    joints = {
+        name: UrdfJoint(j.name, j.type, j.parent, j.child, j.lower, j.upper, j.effort, j.velocity, j.line)
+        for name, j in tree.joints.items()
+    }
+    lines = {name: link.line for name, link in tree.links.items()}
+    return UrdfInfo(path, tree.name, tuple(tree.links), joints, tree.root_link, lines)

@@ -1,0 +1,46 @@
+"""TULip plays every shipped behaviour in MuJoCo on the default-gain rule's gains, not on hand-tuned ones:
+no fall, the planned displacement and heading within 5 %, no joint at >= 95 % of its torque limit in more
+than 1 % of the samples (the acceptance figures of issue 13)."""
+
+from __future__ import annotations
+
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from runtime.playback import planned_displacement
+from runtime.robot.model import load_robot
+from runtime.robot.resolve_v2 import resolve_v2
+from runtime.sim.playback import play_on_mujoco
+from runtime.table_validation import load_sequence
+from tests.paths import REPOSITORY, ROBOTS
+
+EXAMPLE = REPOSITORY / "docs" / "robot-yaml-v2" / "tulip.yaml"
+BEHAVIOURS = sorted(p.stem for p in (REPOSITORY / "gaits" / "tulip").glob("*.yaml"))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("gait", BEHAVIOURS)
+def test_tulip_on_default_gains(exported_tables: Path, tmp_path: Path, gait: str) -> None:
+    text = EXAMPLE.read_text()
+    text = text[: text.index("gains:\n  overrides:")] + text[text.index("standing_posture_deg:") :]
+    folder = tmp_path / "tulip"
+    shutil.copytree(ROBOTS / "tulip", folder)
+    (folder / "robot.yaml").write_text(text)
+    resolved = resolve_v2(folder)
+    assert set(resolved.gain_designs) == set(resolved.joint_names)  # every gain from the rule
+    robot = load_robot("tulip")
+    assert resolved.joint_names == robot.joint_names
+    robot.kp_Nm_per_rad, robot.kd_Nms_per_rad = resolved.kp_Nm_per_rad, resolved.kd_Nms_per_rad
+    tables = load_sequence([exported_tables / f"{gait}.table.npz"], robot, robot.control_period_s)
+    result = play_on_mujoco(robot, tables)
+    assert not result.fell
+    dx, dy, dyaw = planned_displacement(tables)
+    planned = float(np.hypot(dx, dy))
+    assert result.distance_m is not None and abs(result.distance_m - planned) <= max(0.05 * planned, 0.01)
+    assert abs(result.heading_change_rad - dyaw) <= max(0.05 * abs(dyaw), math.radians(2))
+    saturated = (np.abs(result.log.tau_sent_Nm) >= 0.95 * robot.limits.torque_Nm).mean(axis=0)
+    assert saturated.max() <= 0.01, dict(zip(robot.joint_names, saturated, strict=True))
