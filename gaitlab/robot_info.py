@@ -10,6 +10,7 @@ import pinocchio as pin
 from gaitlab.errors import GaitlabError
 from gaitlab.model.support_polygon import Margin, convex_hull, signed_distance
 from runtime.robot.model import Robot, floor_placement_of_base
+from runtime.robot.shapes import visual_extent_z_m
 from runtime.robot.side import SIDES
 
 
@@ -27,27 +28,17 @@ def total_mass_kg(robot: Robot) -> float:
 
 
 def standing_height_m(robot: Robot) -> float:
-    """Height of the highest visual geometry above the lowest sole at q = 0 (legs straight) [m]."""
+    """Height of the highest visual geometry above the lowest sole at q = 0 (legs straight) [m].
+
+    Meshes are read (`runtime.robot.shapes.visual_extent_z_m`); a missing mesh is an `InputError`
+    naming link and paths, a URDF without visuals a `GaitlabError`: never an infinite or wrong height."""
     model = robot.pinocchio_fixed_base
     data = model.createData()
-    visuals = pin.buildGeomFromUrdf(model, str(robot.urdf_path), pin.GeometryType.VISUAL)
-    visual_data = pin.GeometryData(visuals)
-    q = pin.neutral(model)
-    pin.framesForwardKinematics(model, data, q)
-    pin.updateGeometryPlacements(model, data, visuals, visual_data, q)
-    top = -np.inf
-    for geometry, placement in zip(visuals.geometryObjects, visual_data.oMg, strict=True):
-        shape, kind = geometry.geometry, type(geometry.geometry).__name__
-        row = placement.rotation[2]
-        if kind == "Box":
-            reach = float(np.abs(row) @ np.asarray(shape.halfSide))
-        elif kind == "Cylinder":
-            reach = abs(row[2]) * shape.halfLength + shape.radius * np.sqrt(max(0.0, 1 - row[2] ** 2))
-        elif kind == "Sphere":
-            reach = shape.radius
-        else:
-            raise GaitlabError(f"visual geometry {geometry.name}: shape {kind} not supported for the height")
-        top = max(top, placement.translation[2] + reach)
+    pin.framesForwardKinematics(model, data, pin.neutral(model))
+    try:
+        _, top = visual_extent_z_m(robot.tree, robot.mesh_folders)
+    except ValueError as error:
+        raise GaitlabError(str(error)) from None
     sole_z = min(data.oMf[model.getFrameId(robot.sole_frame(side))].translation[2] for side in SIDES)
     return float(top - sole_z)
 
@@ -78,15 +69,18 @@ def format_robot_info(robot: Robot) -> str:
         f"height     {standing_height_m(robot):.3f} m (legs straight)",
         f"DoF        {robot.nq} actuated ({len(robot.leg_joint_names)} leg) + 6 floating base",
         "",
-        f"{'joint':22s} {'lower':>8s} {'upper':>8s} {'torque':>8s} {'cont.':>7s} {'speed':>7s} {'armature':>9s}",
-        f"{'':22s} {'[deg]':>8s} {'[deg]':>8s} {'[N·m]':>8s} {'[N·m]':>7s} {'[rad/s]':>7s} {'[kg·m²]':>9s}",
+        f"{'joint':22s} {'lower':>8s} {'upper':>8s} {'torque':>8s} {'cont.':>7s} {'speed':>7s} {'armature':>9s} "
+        f"{'kp':>8s} {'kd':>7s}  limits",
+        f"{'':22s} {'[deg]':>8s} {'[deg]':>8s} {'[N·m]':>8s} {'[N·m]':>7s} {'[rad/s]':>7s} {'[kg·m²]':>9s} "
+        f"{'[N·m/rad]':>8s} {'[N·m·s]':>7s}  from",
     ]
     limits = robot.limits
     for i, name in enumerate(robot.joint_names):
         lines.append(
             f"{name:22s} {np.degrees(limits.lower_rad[i]):8.1f} {np.degrees(limits.upper_rad[i]):8.1f} "
             f"{limits.torque_Nm[i]:8.2f} {limits.continuous_torque_Nm[i]:7.2f} {limits.velocity_rad_s[i]:7.2f} "
-            f"{robot.armature_kgm2[i]:9.4f}"
+            f"{robot.armature_kgm2[i]:9.4f} {robot.kp_Nm_per_rad[i]:8.4g} {robot.kd_Nms_per_rad[i]:7.4g}  "
+            f"{'motor data' if robot.limit_source[i] == 'motor' else 'URDF effort, velocity'}"
         )
     margin = standing.margin
     lines += [
@@ -97,6 +91,11 @@ def format_robot_info(robot: Robot) -> str:
         f"x {standing.support_polygon_xy_m[:, 0].min():+.3f}..{standing.support_polygon_xy_m[:, 0].max():+.3f} m, "
         f"y {standing.support_polygon_xy_m[:, 1].min():+.3f}..{standing.support_polygon_xy_m[:, 1].max():+.3f} m",
         f"  static margin      {margin.distance_m * 1000:.1f} mm to edge {margin.edge_index} "
-        f"(required {robot.description.required_static_margin_m * 1000:.1f} mm)",
+        f"(required {robot.required_static_margin_m * 1000:.1f} mm)",
     ]
+    if robot.resolved.gain_designs:
+        lines.append(
+            f"  gains              default rule (docs/robots.md) for {len(robot.resolved.gain_designs)} joints"
+        )
+    lines += [f"warning: {w}" for w in robot.warnings]
     return "\n".join(lines)

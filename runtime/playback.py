@@ -6,9 +6,12 @@ import numpy as np
 
 from runtime.backend import Backend
 from runtime.joint_control import GravitySource
-from runtime.player import GroundTruth, PlaybackResult, Player
+from runtime.player import SATURATION_RATIO, GroundTruth, PlaybackResult, Player
 from runtime.robot.model import Robot
 from runtime.table import JointTable
+
+SHOWN_JOINTS = 6
+"""Joints named in the saturation line of `format_result`, worst first."""
 
 
 def planned_displacement(tables: list[JointTable]) -> tuple[float, float, float]:
@@ -34,8 +37,20 @@ def play_on(
     return Player(robot, backend, gravity).play(tables, duration_s, ground_truth=ground_truth)
 
 
+def _saturation(result: PlaybackResult, joint_names: list[str]) -> str:
+    """The joints that spent samples at the torque limit, worst first, with their shares."""
+    share = result.torque_saturation_share
+    worst = [i for i in np.argsort(-share, kind="stable") if share[i] > 0]
+    if not worst:
+        return "no joint in any sample"
+    shown = ", ".join(f"{joint_names[i]} {100 * share[i]:.1f} %" for i in worst[:SHOWN_JOINTS])
+    more = f" (+{len(worst) - SHOWN_JOINTS} more)" if len(worst) > SHOWN_JOINTS else ""
+    return f"{shown}{more} of the samples"
+
+
 def format_result(result: PlaybackResult, tables: list[JointTable]) -> str:
     """The figures a robot engineer reads after a run."""
+    joint_names = list(tables[0].metadata["joint_names"])
     dx, dy, dyaw = planned_displacement(tables)
     lines = [f"played {len(tables)} table(s): {', '.join(t.metadata['gait'] for t in tables)}"]
     lines.append(
@@ -55,6 +70,7 @@ def format_result(result: PlaybackResult, tables: list[JointTable]) -> str:
     lines.append(
         f"  torque peak        {100 * result.torque_peak_ratio:.0f} % of the limit ({result.torque_peak_joint})"
     )
+    lines.append(f"  torque ≥ {100 * SATURATION_RATIO:.0f} %       {_saturation(result, joint_names)}")
     if result.max_slip_m is not None:
         lines.append(f"  foot slip          {1000 * result.max_slip_m:.1f} mm worst per contact")
     lines.append(f"  falls              {'FELL' if result.fell else 'none'}")

@@ -31,6 +31,8 @@ CONTINUE_RAMP_S = 0.1
 """Ramp from the measured posture to the first row when a run continues a previous one [s]."""
 JOINT_MOVE_S = 0.5
 """Time to move a pointed joint (the head) to its target [s]."""
+SATURATION_RATIO = 0.95
+"""A joint is saturated in a sample when |τ sent| reaches this share of its torque limit."""
 GROUND_TRUTH_EVERY = 10
 """Ground truth (when the backend has it) is sampled every this many control periods."""
 
@@ -153,6 +155,8 @@ class PlaybackResult:
     tracking_rms_per_joint_rad: np.ndarray
     torque_peak_ratio: float
     torque_peak_joint: str
+    torque_saturation_share: np.ndarray
+    """Per joint (robot order): share of the samples at ≥ `SATURATION_RATIO` of its torque limit."""
     fell: bool
     max_slip_m: float | None
     safety_events: list[SafetyEvent]
@@ -349,6 +353,7 @@ class Player:
             tracking_rms_per_joint_rad=per_joint,
             torque_peak_ratio=float(ratio[peak]),
             torque_peak_joint=robot.joint_names[int(peak[1])],
+            torque_saturation_share=np.mean(ratio >= SATURATION_RATIO, axis=0),
             fell=any(event.state is SafetyState.FALL for event in self.supervisor.events),
             max_slip_m=slip,
             safety_events=list(self.supervisor.events),

@@ -88,3 +88,15 @@ def load_sequence(paths: list[Path], robot: Robot, period_s: float) -> list[Join
         tables.append((path, table))
     check_sequence(tables, robot)
     return [table for _, table in tables]
+
+
+def robot_of_tables(paths: list[Path]) -> str:
+    """The robot the tables were made for (their metadata's `robot`); refuses tables of different robots."""
+    names = {path: read_table(path).metadata.get("robot") for path in paths}
+    first = names[paths[0]]
+    if not isinstance(first, str) or not first:
+        raise InputError.single(paths[0], "the table's metadata names no robot; give --robot")
+    for path, name in names.items():
+        if name != first:
+            raise InputError.single(path, f"made for robot '{name}', but {paths[0].name} for '{first}'")
+    return first

@@ -66,7 +66,7 @@ def feet_checks(analysis: GaitAnalysis, required_margin_m: float) -> list[CheckR
                 "lowest swing-foot corner in single support",
             )
         )
-    box = max(robot.description.feet[s].collision_box_height_m for s in SIDES)
+    box = max(robot.collision_box_height_m(s) for s in SIDES)
     # In double support the other foot does not move: one sample per double-support phase is enough.
     both_down = trajectory.contact_left & trajectory.contact_right
     first_of_phase = np.r_[True, np.diff(trajectory.phase_index) != 0]

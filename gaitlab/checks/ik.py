@@ -7,6 +7,7 @@ import numpy as np
 
 from gaitlab.analysis import GaitAnalysis, analyser_for
 from gaitlab.checks.result import CheckResult, Status, at_least, where
+from runtime.robot.side import SIDES
 
 IK_POSITION_TOLERANCE_M = 1e-4
 IK_ORIENTATION_TOLERANCE_RAD = 1e-4
@@ -93,7 +94,7 @@ def singular_values(analysis: GaitAnalysis, samples: np.ndarray) -> np.ndarray:
 def _singular_detail(analysis: GaitAnalysis, k: int) -> str:
     """Name the joint closest to a singular configuration (the straight knee, typically)."""
     robot = analysis.robot
-    knees = [name for name in robot.joint_names if name.endswith("_knee")]
+    knees = [robot.leg_joint(side, "knee") for side in SIDES]
     angles = {name: float(np.degrees(analysis.ik.q_rad[k, robot.joint_index(name)])) for name in knees}
     name = min(angles, key=lambda n: abs(angles[n]))
     return f"{name} at {angles[name]:.1f} deg" + (" (straight knee)" if abs(angles[name]) < 5 else "")

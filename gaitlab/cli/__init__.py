@@ -16,6 +16,7 @@ from gaitlab.cli import (
     episodes,
     expand,
     export,
+    gaits,
     optimize,
     play,
     report,
@@ -31,6 +32,7 @@ from runtime.errors import GaitlabRuntimeError
 
 COMMANDS = (
     robot,
+    gaits,
     expand,
     schema,
     check,

@@ -15,7 +15,10 @@ def register(commands: Subcommands) -> None:
         "play", help="play joint tables on the robot: PD + gravity compensation at 1 kHz"
     )
     play.add_argument("tables", nargs="+", type=Path, metavar="TABLE", help="joint tables, played in order")
-    play.add_argument("--robot", default="tulip")
+    play.add_argument(
+        "--robot",
+        help="robot name or folder (default: the robot named in the first table's metadata)",
+    )
     play.add_argument("--backend", choices=["mujoco", "udp"], default="mujoco")
     play.add_argument("--duration", type=float, help="stop after this much time [s]")
     play.add_argument("--host", default="127.0.0.1", help="robot (or sim-server) address for --backend udp")
@@ -42,9 +45,9 @@ def run(args: argparse.Namespace) -> int:
     from runtime.joint_control import GravitySource
     from runtime.playback import format_result, play_on
     from runtime.robot.model import load_robot
-    from runtime.table_validation import load_sequence
+    from runtime.table_validation import load_sequence, robot_of_tables
 
-    robot = load_robot(args.robot)
+    robot = load_robot(args.robot or robot_of_tables(args.tables))
     tables = load_sequence(args.tables, robot, robot.control_period_s)
     gravity = GravitySource(args.gravity)
     if args.backend == "udp":

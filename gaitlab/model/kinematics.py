@@ -47,7 +47,6 @@ import numpy as np
 from gaitlab.errors import GaitlabError
 from gaitlab.model.per_robot import per_robot
 from gaitlab.model.rotations import axis_rotation, rpy_of_rotation
-from runtime.robot.model import leg_joint_names
 from runtime.robot.side import SIDES, Side
 
 if TYPE_CHECKING:
@@ -169,7 +168,7 @@ class LegKinematics:
             self.subtree_mass_kg[self.parent[i]] += self.subtree_mass_kg[i]
             self.subtree_moment[self.parent[i]] = self.subtree_moment[self.parent[i]] + self.subtree_moment[i]
         self.gravity_in_world_m_s2 = np.array(model.gravity.linear, dtype=float)
-        base = self.robot.description.base_link
+        base = self.robot.base_link
         self.base_pose = self._frame_pose(base)
         self.base_chain = self._chain(base)
         self.sole_pose: dict[Side, _Pose] = {}
@@ -179,10 +178,10 @@ class LegKinematics:
             self.sole_pose[side] = self._frame_pose(frame)
             self.sole_chain[side] = self._chain(frame)
             names = {self.joint_name[i] for i in self.sole_chain[side]}
-            if names != set(leg_joint_names(side)):
+            if names != set(self.robot.leg_joints(side)):
                 raise KinematicsError(
                     f"{self.robot.name}: the joints between '{base}' and '{frame}' are {sorted(names)}, "
-                    f"expected the six {side} leg joints {list(leg_joint_names(side))}"
+                    f"expected the six {side} leg joints {list(self.robot.leg_joints(side))}"
                 )
         if self.sole_chain[Side.LEFT] & self.sole_chain[Side.RIGHT]:
             raise KinematicsError(f"{self.robot.name}: the two legs share joints")

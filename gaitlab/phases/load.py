@@ -224,7 +224,7 @@ def _trajectory_problems(gait: Gait, robot: Robot, document: YamlDocument) -> li
         report(
             depth > GROUND_TOLERANCE_M, depth, f"the {side.value} foot goes {{value:.4f}} m below the ground"
         )
-    box_height = max(robot.description.feet[side].collision_box_height_m for side in Side)
+    box_height = max(robot.collision_box_height_m(side) for side in Side)
     close = np.abs(poses[Side.LEFT][:, 2, 3] - poses[Side.RIGHT][:, 2, 3]) < box_height
     overlap = close & (separating_gap_m(corners[Side.LEFT][..., :2], corners[Side.RIGHT][..., :2]) < -1e-6)
     report(overlap, overlap.astype(float), "the feet interpenetrate")
@@ -253,6 +253,15 @@ def load_gait(path: Path | str) -> Gait:
     return gait_from_spec(validate(PhaseFile, document), document)
 
 
+def _robot_reference(robot: str, phase_file: Path) -> str | None:
+    """A robot name on the search path, or a robot folder (a path, relative to the phase file's folder)
+    as an absolute path; None when neither exists."""
+    if "/" in robot or robot.startswith("."):
+        folder = (phase_file.parent / robot).resolve()
+        return str(folder) if (folder / "robot.yaml").is_file() else None
+    return robot if robot in resources.known_robots() else None
+
+
 def gait_from_spec(spec: PhaseFile, document: YamlDocument, check: bool = True) -> Gait:
     """Compose, resolve and (with `check`) refuse what cannot walk; `document` locates problems."""
     path = document.path
@@ -264,17 +273,19 @@ def gait_from_spec(spec: PhaseFile, document: YamlDocument, check: bool = True) 
         raise InputError(
             [document.problem(("overrides",), "overrides change composed phases: give `walk` or `kick` too")]
         )
-    known = resources.known_robots()
-    if spec.robot not in known:
+    reference = _robot_reference(spec.robot, path)
+    if reference is None:
+        known = resources.known_robots()
         raise InputError(
             [
                 document.problem(
                     ("robot",),
-                    f"no robot '{spec.robot}'{did_you_mean(spec.robot, known)}; known: {', '.join(known)}",
+                    f"no robot '{spec.robot}'{did_you_mean(spec.robot, known)}; known: {', '.join(known)} "
+                    f"(searched {resources.describe_search_path('robots')}; a robot folder is given as a path)",
                 )
             ]
         )
-    robot = _robot(spec.robot)
+    robot = _robot(reference)
     standing_right = standing_posture(robot, Side.RIGHT)
     width = standing_width_m(robot)
     drafts: list[Draft] = []
@@ -293,12 +304,12 @@ def gait_from_spec(spec: PhaseFile, document: YamlDocument, check: bool = True) 
         phases = [_mirrored(phase) for phase in phases]
     gait = Gait(
         name=spec.name or path.stem,
-        robot_name=robot.name,
+        robot_name=reference,
         source=path,
         description=spec.description,
         phases=tuple(phases),
         required_static_margin_m=(
-            robot.description.required_static_margin_m
+            robot.required_static_margin_m
             if spec.required_static_margin_m is None
             else spec.required_static_margin_m
         ),

@@ -43,7 +43,9 @@ class LegReach:
 
         hips, ankles, reach = {}, {}, {}
         for side in Side:
-            hip, knee, ankle = (origin(f"{side}_{j}") for j in ("hip_pitch", "knee", "ankle_roll"))
+            hip, knee, ankle = (
+                origin(robot.leg_joint(side, role)) for role in ("hip_pitch", "knee", "ankle_roll")
+            )
             sole = data.oMf[model.getFrameId(robot.sole_frame(side))]
             hips[side] = hip
             ankles[side] = sole.actInv(ankle)

@@ -199,7 +199,9 @@ class OptimizeSpec(StrictModel):
 class PhaseFile(StrictModel):
     """A gait: a walk or a kick composed from variables, explicit phases, or both (explicit ones follow)."""
 
-    robot: str = Field(description="Robot name (a folder under robots/).")
+    robot: str = Field(
+        description="Robot name (a folder on the robot search path), or a robot folder: a path relative to this file."
+    )
     name: str | None = Field(default=None, description="Gait name (default: the file name).")
     description: str = ""
     mirror: StrictBool = Field(default=False, description="Mirror the whole gait left ↔ right.")

@@ -1,46 +1,42 @@
 """Load a robot folder (`robots/<name>/`: URDF + robot.yaml) into one validated `Robot`.
 
-The `Robot` is the single source of truth for every later step: joint order and limits, feet,
-pinocchio models (fixed and floating base) and the MuJoCo model built from the same numbers.
+The `Robot` is the single source of truth for every later step: joint order and roles, limits,
+feet, IMU and cameras, pinocchio models (fixed and floating base, with the soles robot.yaml adds
+as frames and its locked joints made rigid) and, through `runtime.sim`, the MuJoCo scene.
+
+robot.yaml comes in two forms, both resolved by `runtime.robot.resolve_v2` into the same numbers:
+version 1 (`runtime.robot.description`: leg joints named by convention, motor data for every
+joint) and version 2 (`runtime.robot.description_v2`: the URDF's own names mapped to roles).
 """
 
 from __future__ import annotations
 
 import hashlib
+import json
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from runtime import resources
-from runtime.config import YamlDocument, load_yaml, validate
+from runtime.config import load_yaml, validate
 from runtime.errors import ConfigurationError, InputError, Problem, did_you_mean
-from runtime.robot.description import (
-    LIMIT_AGREEMENT,
-    RobotDescription,
-    armature_kgm2,
-    continuous_torque_Nm,
-    torque_limit_Nm,
-    velocity_limit_rad_s,
-)
+from runtime.robot.description import RobotDescription
+from runtime.robot.description_v2 import LEG_ROLES, RobotDescriptionV2
+from runtime.robot.frames import add_pose_frame
+from runtime.robot.meshes import search_folders
+from runtime.robot.resolve_v1 import cross_check_v1, v1_as_v2
+from runtime.robot.resolve_v2 import ResolvedRobot, resolve_description
 from runtime.robot.side import SIDES, Side
-from runtime.robot.urdf import UrdfInfo, read_urdf
+from runtime.robot.urdf import read_urdf
 
 if TYPE_CHECKING:
     import pinocchio as pin
 
-LEG_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
-"""The six joints of each leg, hip to ankle; full names are `{left,right}_<joint>`."""
-
 CONTROL_PERIOD_S = 0.001
 """Period of the on-board control loop [s] (1 kHz): the rate of joint tables and of MuJoCo's step."""
-
-
-def leg_joint_names(side: Side) -> tuple[str, ...]:
-    """The six leg joint names of one side, hip to ankle."""
-    return tuple(f"{side}_{joint}" for joint in LEG_JOINTS)
 
 
 @dataclass(frozen=True)
@@ -55,40 +51,52 @@ class JointLimits:
 
 
 class Robot:
-    """A validated robot: description, URDF facts, limits, and lazily built models."""
+    """A validated robot: its resolved numbers, its roles, and lazily built models."""
 
-    def __init__(self, folder: Path, description: RobotDescription, urdf: UrdfInfo, model_hash: str):
+    def __init__(self, folder: Path, resolved: ResolvedRobot):
+        d = resolved.description
         self.folder = folder
-        self.description = description
-        self.urdf = urdf
-        self.model_hash = model_hash
-        self.name = description.name
-        self.joint_names: tuple[str, ...] = tuple(description.joints)
-        self.leg_joint_names: tuple[str, ...] = leg_joint_names(Side.LEFT) + leg_joint_names(Side.RIGHT)
-        drives = [(j, description.motors[j.motor]) for j in description.joints.values()]
-        urdf_joints = [urdf.joints[name] for name in self.joint_names]
+        self.resolved = resolved
+        self.tree = resolved.tree
+        self.name = d.name
+        self.base_link = d.base_link
+        self.joint_names: tuple[str, ...] = resolved.joint_names
+        self.leg_joint_names: tuple[str, ...] = resolved.leg_joint_names
         self.limits = JointLimits(
-            lower_rad=np.array([j.lower for j in urdf_joints]),
-            upper_rad=np.array([j.upper for j in urdf_joints]),
-            velocity_rad_s=np.array([velocity_limit_rad_s(j, m) for j, m in drives]),
-            torque_Nm=np.array([torque_limit_Nm(j, m) for j, m in drives]),
-            continuous_torque_Nm=np.array([continuous_torque_Nm(j, m) for j, m in drives]),
+            resolved.lower_rad,
+            resolved.upper_rad,
+            resolved.velocity_rad_s,
+            resolved.torque_Nm,
+            resolved.continuous_torque_Nm,
         )
-        self.armature_kgm2 = np.array([armature_kgm2(j, m) for j, m in drives])
-        self.damping_Nms_per_rad = np.array([j.damping_Nms_per_rad for j, _ in drives])
-        self.friction_Nm = np.array([j.friction_Nm for j, _ in drives])
-        self.kp_Nm_per_rad = np.array([j.kp_Nm_per_rad for j, _ in drives])
-        self.kd_Nms_per_rad = np.array([j.kd_Nms_per_rad for j, _ in drives])
-        self.joint_resolution_rad = 2 * np.pi / description.encoders.joint_counts_per_rev
-        self.motor_resolution_rad = np.array(
-            [2 * np.pi / (description.encoders.motor_counts_per_rev * j.gear_ratio) for j, _ in drives]
-        )
-        standing = description.standing_posture_deg
-        self.q_standing_rad = np.radians([standing.get(name, 0.0) for name in self.joint_names])
+        self.limit_source = resolved.limit_source
+        self.armature_kgm2 = resolved.armature_kgm2
+        self.damping_Nms_per_rad = resolved.damping_Nms_per_rad
+        self.friction_Nm = resolved.friction_Nm
+        self.kp_Nm_per_rad = resolved.kp_Nm_per_rad.copy()
+        self.kd_Nms_per_rad = resolved.kd_Nms_per_rad.copy()
+        self.joint_resolution_rad = resolved.joint_resolution_rad
+        self.motor_resolution_rad = resolved.motor_resolution_rad
+        self.q_standing_rad = resolved.q_standing_rad
+        self.imu_frame = d.imu.frame
+        self.rotation_imu_to_base = resolved.rotation_imu_to_base
+        self.camera_frames: tuple[str, ...] = tuple(c.frame for c in d.cameras)
+        self.head_joints: dict[str, str] = {
+            role: name for role in ("yaw", "pitch") if (name := getattr(d.head, role)) is not None
+        }
+        self.locked_joints: tuple[str, ...] = tuple(d.locked_joints)
+        self.required_static_margin_m = float(d.required_static_margin_m)
+        self.warnings = resolved.warnings
+        self.model_hash = model_sha256(resolved)
 
     @property
     def urdf_path(self) -> Path:
-        return self.urdf.path
+        return self.tree.path
+
+    @property
+    def mesh_folders(self) -> list[Path]:
+        """Where `package://` meshes are searched after the URDF's own folder tree (`runtime.robot.meshes`)."""
+        return search_folders([self.folder / p for p in self.resolved.description.mesh_search_path])
 
     @property
     def control_period_s(self) -> float:
@@ -109,27 +117,56 @@ class Robot:
                 f"no joint '{name}' in {self.name}{did_you_mean(name, self.joint_names)}"
             ) from None
 
+    def leg_joints(self, side: Side) -> tuple[str, ...]:
+        """The six joints of one leg in role order (`LEG_ROLES`: hip yaw, roll, pitch, knee, ankle pitch, roll)."""
+        return self.resolved.description.legs[side].joints()
+
+    def leg_joint(self, side: Side, role: str) -> str:
+        """The URDF joint of leg role `role` (one of `LEG_ROLES`) on one side."""
+        return self.leg_joints(side)[LEG_ROLES.index(role)]
+
     def sole_frame(self, side: Side) -> str:
-        return self.description.feet[side].sole_frame
+        """Name of the sole frame: a URDF link, or the frame robot.yaml adds at a pose."""
+        return self.resolved.soles[side].name
 
     def contact_corners_in_sole_m(self, side: Side) -> np.ndarray:
         """The four contact corners of a foot in its sole frame, shape (4, 3), z = 0 [m]."""
-        corners = np.array(self.description.feet[side].contact_corners_in_sole_m)
+        corners = self.resolved.contact_corners_in_sole_m[side]
         return np.hstack([corners, np.zeros((4, 1))])
+
+    def collision_box_height_m(self, side: Side) -> float:
+        """Height of the simulated foot box [m]."""
+        return float(self.resolved.description.feet[side].collision_box_height_m)
+
+    def _finish(self, model: pin.Model) -> pin.Model:
+        """Add the soles given as poses and make the locked joints rigid at the standing posture."""
+        import pinocchio as pin
+
+        for side in SIDES:
+            sole = self.resolved.soles[side]
+            if not sole.is_urdf_link:
+                add_pose_frame(model, sole.name, sole.link, sole.transform_sole_to_link)
+        if not self.locked_joints:
+            return model
+        q = pin.neutral(model)
+        for name, angle_deg in self.resolved.description.standing_posture_deg.items():
+            q[model.joints[model.getJointId(name)].idx_q] = np.radians(angle_deg)
+        return pin.buildReducedModel(model, [model.getJointId(n) for n in self.locked_joints], q)
 
     @cached_property
     def pinocchio_fixed_base(self) -> pin.Model:
-        """Model rooted at the base link fixed to the world."""
+        """Model rooted at the base link fixed to the world. The base link's mass, and that of every
+        body merged into it by a locked joint, sits in `inertias[0]`."""
         import pinocchio as pin
 
-        return pin.buildModelFromUrdf(str(self.urdf_path))
+        return self._finish(pin.buildModelFromUrdf(str(self.urdf_path)))
 
     @cached_property
     def pinocchio_floating_base(self) -> pin.Model:
         """Model with a free-flyer root joint; q = [x y z qx qy qz qw, joints in pinocchio order]."""
         import pinocchio as pin
 
-        return pin.buildModelFromUrdf(str(self.urdf_path), pin.JointModelFreeFlyer())
+        return self._finish(pin.buildModelFromUrdf(str(self.urdf_path), pin.JointModelFreeFlyer()))
 
     @cached_property
     def pinocchio_q_index(self) -> np.ndarray:
@@ -161,99 +198,70 @@ class Robot:
         return pin.centerOfMass(model, model.createData(), q).copy()
 
 
-def _cross_check(document: YamlDocument, description: RobotDescription, urdf: UrdfInfo) -> list[Problem]:
-    problems: list[Problem] = []
-    links = set(urdf.links)
-
-    def need_link(field_path: tuple[str | int, ...], name: str, what: str) -> None:
-        if name not in links:
-            message = f"{what} '{name}' is not a link of {urdf.path.name}{did_you_mean(name, links)}"
-            problems.append(document.problem(field_path, message))
-
-    if description.base_link != urdf.root_link:
-        problems.append(
-            document.problem(
-                ("base_link",),
-                f"expected the URDF root link '{urdf.root_link}', found '{description.base_link}'",
-            )
-        )
-    need_link(("imu", "frame"), description.imu.frame, "IMU frame")
-    for index, camera in enumerate(description.cameras):
-        need_link(("cameras", index, "frame"), camera.frame, "camera frame")
-    for side, foot in description.feet.items():
-        need_link(("feet", side, "link"), foot.link, "foot link")
-        need_link(("feet", side, "sole_frame"), foot.sole_frame, "sole frame")
-        corners = np.array(foot.contact_corners_in_sole_m)
-        xs, ys = np.unique(corners[:, 0]), np.unique(corners[:, 1])
-        if len(xs) != 2 or len(ys) != 2:
-            problems.append(
-                document.problem(
-                    ("feet", side, "contact_corners_in_sole_m"),
-                    "expected the 4 corners of a rectangle aligned with the sole axes",
-                )
-            )
-    for name, joint in description.joints.items():
-        if joint.motor not in description.motors:
-            message = f"unknown motor '{joint.motor}'{did_you_mean(joint.motor, description.motors)}"
-            problems.append(document.problem(("joints", name, "motor"), message))
-    for name in description.standing_posture_deg:
-        if name not in description.joints:
-            message = f"not a joint of this robot{did_you_mean(name, description.joints)}"
-            problems.append(document.problem(("standing_posture_deg", name), message))
-    moving = {name for name, joint in urdf.joints.items() if joint.type != "fixed"}
-    for name in description.joints:
-        if name not in urdf.joints:
-            problems.append(
-                document.problem(
-                    ("joints", name),
-                    f"no joint '{name}' in {urdf.path.name}{did_you_mean(name, urdf.joints)}",
-                )
-            )
-        elif urdf.joints[name].type != "revolute":
-            problems.append(
-                document.problem(
-                    ("joints", name), f"expected a revolute joint, found '{urdf.joints[name].type}'"
-                )
-            )
-    for name in sorted(moving - set(description.joints)):
-        problems.append(
-            Problem(
-                urdf.path,
-                urdf.joints[name].line,
-                1,
-                f"joint[{name}]",
-                "moving joint not listed in robot.yaml joints",
-            )
-        )
-    for name in leg_joint_names(Side.LEFT) + leg_joint_names(Side.RIGHT):
-        if name not in description.joints:
-            problems.append(document.problem(("joints",), f"missing leg joint '{name}'"))
-    if problems:
-        return problems
-    for name, joint in description.joints.items():
-        motor = description.motors[joint.motor]
-        urdf_joint = urdf.joints[name]
-        for label, written, derived in (
-            ("effort", urdf_joint.effort, torque_limit_Nm(joint, motor)),
-            ("velocity", urdf_joint.velocity, velocity_limit_rad_s(joint, motor)),
-        ):
-            if abs(written - derived) > LIMIT_AGREEMENT * derived:
-                problems.append(
-                    Problem(
-                        urdf.path,
-                        urdf_joint.line,
-                        1,
-                        f"joint[{name}].limit.{label}",
-                        f"expected {derived:.4g} (derived from robot.yaml motor and gear), found {written:.4g}",
-                    )
-                )
-    return problems
+def _numbers(values: Any) -> Any:
+    """Floats as exact hex strings, arrays as nested lists of them: a canonical form for hashing."""
+    if isinstance(values, np.ndarray):
+        return {"shape": list(values.shape), "values": [float(v).hex() for v in values.ravel()]}
+    if isinstance(values, float | int) and not isinstance(values, bool):
+        return float(values).hex()
+    return values
 
 
-def load_robot(name_or_folder: str | Path) -> Robot:
-    """Load a robot folder given by path, or by name from the search path (`runtime.resources`).
+def model_sha256(resolved: ResolvedRobot) -> str:
+    """SHA-256 of the resolved model: the URDF's bytes, then a canonical JSON of every number and name
+    the robot is controlled and simulated with (docs/robots.md, "The model hash").
 
-    Raises `InputError` naming file, line and field."""
+    Defined over the resolved model, not robot.yaml's bytes, so that the same robot written in either
+    form of robot.yaml (or with other comments) has the same hash, and tables made for one serve the other.
+    A new robot.yaml section that changes what a table means must be added here."""
+    d = resolved.description
+    canonical = {
+        "name": d.name,
+        "base_link": d.base_link,
+        "joint_names": list(resolved.joint_names),
+        "legs": {side.value: list(d.legs[side].joints()) for side in SIDES},
+        "head": {role: getattr(d.head, role) for role in ("yaw", "pitch")},
+        "locked_joints": list(d.locked_joints),
+        "standing_posture_deg": {k: _numbers(v) for k, v in sorted(d.standing_posture_deg.items())},
+        "limits": {
+            key: _numbers(getattr(resolved, key))
+            for key in ("lower_rad", "upper_rad", "velocity_rad_s", "torque_Nm", "continuous_torque_Nm")
+        },
+        "drives": {
+            key: _numbers(getattr(resolved, key))
+            for key in (
+                "armature_kgm2",
+                "damping_Nms_per_rad",
+                "friction_Nm",
+                "kp_Nm_per_rad",
+                "kd_Nms_per_rad",
+            )
+        },
+        "encoders": [_numbers(resolved.joint_resolution_rad), _numbers(resolved.motor_resolution_rad)],
+        "feet": {
+            side.value: {
+                "link": d.feet[side].link,
+                "sole": resolved.soles[side].name,
+                "sole_link": resolved.soles[side].link,
+                "transform_sole_to_link": _numbers(resolved.soles[side].transform_sole_to_link),
+                "contact_corners_in_sole_m": _numbers(resolved.contact_corners_in_sole_m[side]),
+                "collision_box_height_m": _numbers(d.feet[side].collision_box_height_m),
+            }
+            for side in SIDES
+        },
+        "imu": {"frame": d.imu.frame, "rotation_imu_to_base": _numbers(resolved.rotation_imu_to_base)},
+        "cameras": [[c.frame, c.convention] for c in d.cameras],
+        "required_static_margin_m": _numbers(d.required_static_margin_m),
+    }
+    digest = hashlib.sha256(resolved.tree.path.read_bytes())
+    digest.update(json.dumps(canonical, sort_keys=True, separators=(",", ":")).encode())
+    return digest.hexdigest()
+
+
+def robot_folder(name_or_folder: str | Path) -> Path:
+    """A robot folder given by path, or by name on the search path (`runtime.resources`).
+
+    Raises `InputError` naming what was searched when there is no such robot."""
     candidate = Path(name_or_folder)
     folder = candidate if candidate.is_dir() else resources.find("robots", str(name_or_folder))
     if folder is None or not (folder / "robot.yaml").is_file():
@@ -263,20 +271,29 @@ def load_robot(name_or_folder: str | Path) -> Robot:
             f"no robot '{name_or_folder}'{did_you_mean(str(name_or_folder), known)}; known: {', '.join(known) or 'none'} "
             f"(searched {resources.describe_search_path('robots')})",
         )
-    yaml_path = folder / "robot.yaml"
-    document = load_yaml(yaml_path)
+    return folder
+
+
+def load_robot(name_or_folder: str | Path) -> Robot:
+    """Load a robot folder given by path, or by name from the search path (`runtime.resources`).
+
+    robot.yaml may be version 1 or 2 (`version: 2`). Raises `InputError` naming file, line and field."""
+    folder = robot_folder(name_or_folder)
+    document = load_yaml(folder / "robot.yaml")
+    version = document.data.get("version", 1) if isinstance(document.data, dict) else 1
+    if version == 2:
+        return Robot(folder, resolve_description(folder, document, validate(RobotDescriptionV2, document)))
+    if version != 1:
+        raise InputError([document.problem(("version",), f"expected 1 or 2, found {version!r}")])
     description = validate(RobotDescription, document)
     urdf_path = folder / description.urdf
     if not urdf_path.is_file():
         raise InputError([document.problem(("urdf",), f"no such file: {urdf_path}")])
-    urdf = read_urdf(urdf_path)
-    problems = _cross_check(document, description, urdf)
+    problems: list[Problem] = cross_check_v1(document, description, read_urdf(urdf_path))
     if problems:
         raise InputError(problems)
-    digest = hashlib.sha256()
-    for path in (yaml_path, urdf_path):
-        digest.update(path.read_bytes())
-    return Robot(folder, description, urdf, digest.hexdigest())
+    order = list(description.joints)
+    return Robot(folder, resolve_description(folder, document, v1_as_v2(description), order))
 
 
 def floor_placement_of_base(robot: Robot, q_robot: np.ndarray) -> pin.SE3:

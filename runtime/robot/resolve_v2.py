@@ -360,7 +360,16 @@ def _corners(c: _Check, side: Side, foot: FootV2, sole: Sole, folders: list[Path
 def resolve_v2(folder: Path) -> ResolvedRobot:
     """Check `folder/robot.yaml` (version 2) against its URDF and derive the per-joint tables."""
     document = load_yaml(folder / "robot.yaml")
-    d = validate(RobotDescriptionV2, document)
+    return resolve_description(folder, document, validate(RobotDescriptionV2, document))
+
+
+def resolve_description(
+    folder: Path, document: YamlDocument, d: RobotDescriptionV2, joint_order: list[str] | None = None
+) -> ResolvedRobot:
+    """Resolve a validated description read from `document` (faults are located there).
+
+    `joint_order` replaces the version-2 order (`RobotDescriptionV2.joint_order`): a version-1 file
+    keeps the order of its `joints:`."""
     urdf_path = folder / d.urdf
     if not urdf_path.is_file():
         raise InputError([document.problem(("urdf",), f"no such file: {urdf_path}")])
@@ -369,7 +378,7 @@ def resolve_v2(folder: Path) -> ResolvedRobot:
     _check_structure(c, d)
     if c.problems:
         raise InputError(c.problems)
-    names = d.joint_order()
+    names = d.joint_order() if joint_order is None else joint_order
     tables = _drive_tables(c, d, names)
     folders = search_folders([folder / p for p in d.mesh_search_path])
     found = {side: _sole(c, side, d.feet[side]) for side in SIDES}

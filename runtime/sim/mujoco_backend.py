@@ -11,6 +11,7 @@ import mujoco
 import numpy as np
 
 from runtime.backend import CommandMode, JointCommand, RobotState
+from runtime.robot.frames import quat_torso_to_world_wxyz
 from runtime.robot.model import Robot, floor_placement_of_base
 from runtime.robot.side import SIDES, Side
 from runtime.sim.robot_scene import compiled_scene
@@ -29,7 +30,7 @@ class MujocoSim:
         self._qvel_index = np.array([int(j.dofadr[0]) for j in joints])
         self._actuator_index = np.array([self.model.actuator(name).id for name in robot.joint_names])
         self._base_qpos = int(self.model.joint("floating_base").qposadr[0])
-        self._base_body = self.model.body(robot.description.base_link).id
+        self._base_body = self.model.body(robot.base_link).id
 
         def address(name: str) -> slice:
             sensor = self.model.sensor(name)
@@ -57,16 +58,17 @@ class MujocoSim:
         return self.read()
 
     def read(self) -> RobotState:
-        """The current sensor readings."""
+        """The current sensor readings; the IMU's turned from its mounting into the torso's axes."""
         sensors = self.data.sensordata
+        imu_to_base = self.robot.rotation_imu_to_base
         state = RobotState(
             sequence=self._sequence,
             time_s=float(self.data.time),
             q_rad=sensors[self._pos].copy(),
             qd_rad_s=sensors[self._vel].copy(),
-            quat_torso_to_world_wxyz=sensors[self._imu["quat"]].copy(),
-            gyro_rad_s=sensors[self._imu["gyro"]].copy(),
-            accel_m_s2=sensors[self._imu["accel"]].copy(),
+            quat_torso_to_world_wxyz=quat_torso_to_world_wxyz(sensors[self._imu["quat"]], imu_to_base),
+            gyro_rad_s=imu_to_base @ sensors[self._imu["gyro"]],
+            accel_m_s2=imu_to_base @ sensors[self._imu["accel"]],
             foot_force_N=sensors[self._touch].copy(),
         )
         self._sequence += 1

@@ -16,6 +16,8 @@ import numpy as np
 import pinocchio as pin
 
 from runtime.errors import ConfigurationError
+from runtime.robot.meshes import load_mesh
+from runtime.robot.side import SIDES
 
 if TYPE_CHECKING:
     from runtime.robot.model import Robot
@@ -46,27 +48,31 @@ def _hinge_axis(joint: pin.JointModel) -> np.ndarray:
     raise ConfigurationError(f"joint type {short} is not supported in the MuJoCo scene")
 
 
-def _add_visuals(robot: Robot, bodies: dict[int, mujoco.MjsBody]) -> None:
+def _add_visuals(robot: Robot, spec: mujoco.MjSpec, bodies: dict[int, mujoco.MjsBody]) -> None:
+    """The URDF's visual shapes, meshes read with trimesh (`runtime.robot.meshes`): drawn, never colliding."""
     model = robot.pinocchio_floating_base
-    visuals = pin.buildGeomFromUrdf(model, str(robot.urdf_path), pin.GeometryType.VISUAL)
-    for geometry in visuals.geometryObjects:
-        shape = geometry.geometry
-        kind = type(shape).__name__
-        body = bodies[geometry.parentJoint]
-        geom = body.add_geom(name=f"visual_{geometry.name}", contype=0, conaffinity=0, group=1, density=0)
-        if kind == "Box":
-            geom.type = mujoco.mjtGeom.mjGEOM_BOX
-            geom.size = np.asarray(shape.halfSide)
-        elif kind == "Cylinder":
-            geom.type = mujoco.mjtGeom.mjGEOM_CYLINDER
-            geom.size = [shape.radius, shape.halfLength, 0]
-        elif kind == "Sphere":
-            geom.type = mujoco.mjtGeom.mjGEOM_SPHERE
-            geom.size = [shape.radius, 0, 0]
-        else:
+    for link_name, link in robot.tree.links.items():
+        if not model.existFrame(link_name):
             continue
-        geom.rgba = [0.75, 0.75, 0.8, 1]
-        _set_pose(geom, geometry.placement)
+        frame = model.frames[model.getFrameId(link_name)]
+        for geometry in link.visuals:
+            name = f"visual_{link_name}_{geometry.index}"
+            geom = bodies[frame.parentJoint].add_geom(
+                name=name, contype=0, conaffinity=0, group=1, density=0, rgba=[0.75, 0.75, 0.8, 1]
+            )
+            size = np.asarray(geometry.size_m)
+            if geometry.kind == "box":
+                geom.type, geom.size = mujoco.mjtGeom.mjGEOM_BOX, size / 2
+            elif geometry.kind == "cylinder":
+                geom.type, geom.size = mujoco.mjtGeom.mjGEOM_CYLINDER, [size[0], size[1] / 2, 0]
+            elif geometry.kind == "sphere":
+                geom.type, geom.size = mujoco.mjtGeom.mjGEOM_SPHERE, [size[0], 0, 0]
+            else:
+                mesh = load_mesh(robot.tree, geometry, robot.mesh_folders)
+                spec.add_mesh(name=name, uservert=mesh.vertices_m.ravel(), userface=mesh.faces.ravel())
+                geom.type, geom.meshname = mujoco.mjtGeom.mjGEOM_MESH, name
+            transform = geometry.transform_geometry_to_link
+            _set_pose(geom, frame.placement * pin.SE3(transform[:3, :3], transform[:3, 3]))
 
 
 def build_scene(robot: Robot) -> mujoco.MjSpec:
@@ -90,11 +96,11 @@ def build_scene(robot: Robot) -> mujoco.MjSpec:
         rgba=[0.3, 0.5, 0.3, 1],
     )
     bodies = _add_bodies(robot, world)
-    imu = _frame_site(robot, bodies, robot.description.imu.frame)
-    for camera in robot.description.cameras:
-        _frame_site(robot, bodies, camera.frame)
+    imu = _frame_site(robot, bodies, robot.imu_frame)
+    for camera in robot.camera_frames:
+        _frame_site(robot, bodies, camera)
     _add_feet(robot, spec, bodies)
-    _add_visuals(robot, bodies)
+    _add_visuals(robot, spec, bodies)
     _add_drives_and_sensors(robot, spec, imu)
     return spec
 
@@ -103,13 +109,13 @@ def _add_bodies(robot: Robot, world: mujoco.MjsBody) -> dict[int, mujoco.MjsBody
     """One body per pinocchio joint (the root on a free joint), with the URDF's inertias and hinges
     carrying the limits, armature, damping and friction of robot.yaml; keyed by pinocchio joint id."""
     model = robot.pinocchio_floating_base
-    child_link = {name: j.child for name, j in robot.urdf.joints.items()}
+    child_link = {name: j.child for name, j in robot.tree.joints.items()}
     bodies: dict[int, mujoco.MjsBody] = {}
     for joint_id in range(1, model.njoints):
         parent_id = model.parents[joint_id]
         name = model.names[joint_id]
         parent = world if parent_id == 0 else bodies[parent_id]
-        body = parent.add_body(name=robot.description.base_link if joint_id == 1 else child_link[name])
+        body = parent.add_body(name=robot.base_link if joint_id == 1 else child_link[name])
         _set_pose(body, model.jointPlacements[joint_id])
         inertia = model.inertias[joint_id]
         body.explicitinertial = True
@@ -155,12 +161,12 @@ def _add_feet(robot: Robot, spec: mujoco.MjSpec, bodies: dict[int, mujoco.MjsBod
     """Per foot: the sole site, a box whose bottom corners are the contact corners, and a touch
     sensor at each corner (the force sensors)."""
     model = robot.pinocchio_floating_base
-    for side, foot in robot.description.feet.items():
-        sole = model.frames[model.getFrameId(foot.sole_frame)]
+    for side in SIDES:
+        sole = model.frames[model.getFrameId(robot.sole_frame(side))]
         foot_body = bodies[sole.parentJoint]
-        _frame_site(robot, bodies, foot.sole_frame)
+        _frame_site(robot, bodies, robot.sole_frame(side))
         corners = robot.contact_corners_in_sole_m(side)
-        half_height = foot.collision_box_height_m / 2
+        half_height = robot.collision_box_height_m(side) / 2
         centre = corners.mean(axis=0) + [0, 0, half_height]
         box = foot_body.add_geom(
             name=f"{side}_foot_box",

@@ -42,7 +42,6 @@ from runtime.soccer.vision import VisionConfig, build_detector
 from runtime.soccer.world_model import WorldModel
 from runtime.table import JointTable
 
-CAMERA = "left_camera"
 HEAD_MOTION_S = 1.0
 """Length of a head-only decision [s]."""
 REFEREE_EVERY = 20
@@ -97,7 +96,13 @@ class SimulatedEpisode(Episode):
             field_description, LocalizationParameters(particle_count=particle_count), rng
         )
         localization.reset(initial_guess or start, std_xy_m=initial_std_m, std_yaw_rad=initial_std_rad)
-        head_yaw, head_pitch = robot.joint_index("head_yaw"), robot.joint_index("head_pitch")
+        if set(robot.head_joints) != {"yaw", "pitch"} or not robot.camera_frames:
+            raise ConfigurationError(
+                f"{robot.name}: a soccer episode needs a head with yaw and pitch joints and a camera "
+                "(robot.yaml head: and cameras:)"
+            )
+        head_yaw, head_pitch = (robot.joint_index(robot.head_joints[role]) for role in ("yaw", "pitch"))
+        self.camera = robot.camera_frames[0]
         super().__init__(
             field_description,
             [p for p in primitives if p.name != "stand"],
@@ -105,7 +110,9 @@ class SimulatedEpisode(Episode):
             role,
         )
         self.head_joints = (head_yaw, head_pitch)
-        model = build_field_scene(robot, field_description, ball_m, start, vision.camera, (CAMERA,)).compile()
+        model = build_field_scene(
+            robot, field_description, ball_m, start, vision.camera, (self.camera,)
+        ).compile()
         self.sim = MujocoSim(robot, model)
         self.sim.reset(robot.q_standing_rad)
         place_robot(self.sim, start)
@@ -190,10 +197,10 @@ class SimulatedEpisode(Episode):
         state = self.state
         self.world_model.update_state(state)
         started = time.perf_counter()
-        self.renderer.update_scene(self.sim.data, camera=CAMERA)
+        self.renderer.update_scene(self.sim.data, camera=self.camera)
         image = self.renderer.render()
         self._timed("render", started)
-        pose = camera_pose_in_robot(self.robot, state.q_rad, state.quat_torso_to_world_wxyz, CAMERA)
+        pose = camera_pose_in_robot(self.robot, state.q_rad, state.quat_torso_to_world_wxyz, self.camera)
         observation = observe_frame(self.world_model, self.detector, image, pose, state.time_s)
         ball = observation.detections.ball
         if ball is not None:

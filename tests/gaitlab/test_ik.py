@@ -53,7 +53,7 @@ def test_joint_trajectory_reproduces_the_task_by_independent_forward_kinematics(
         stance_pose = data.oMf[model.getFrameId(robot.sole_frame(stance))]
         swing_pose = stance_pose.actInv(data.oMf[model.getFrameId(robot.sole_frame(swing))])
         com = stance_pose.actInv(pin.centerOfMass(model, data, q))
-        torso = stance_pose.rotation.T @ data.oMf[model.getFrameId(robot.description.base_link)].rotation
+        torso = stance_pose.rotation.T @ data.oMf[model.getFrameId(robot.base_link)].rotation
         task = trajectory.task[k]
         assert np.allclose(com, task[0:3], atol=3e-5)
         assert np.allclose(swing_pose.translation, task[3:6], atol=3e-5)

@@ -38,9 +38,9 @@ def test_body_masses_agree(tulip: Robot) -> None:
     mj = compiled_scene(tulip)
     model = tulip.pinocchio_floating_base
     for joint_id in range(2, model.njoints):
-        body = mj.body(tulip.urdf.joints[model.names[joint_id]].child)
+        body = mj.body(tulip.tree.joints[model.names[joint_id]].child)
         assert mj.body_mass[body.id] == pytest.approx(model.inertias[joint_id].mass, abs=1e-12)
-    assert mj.body_mass[mj.body(tulip.description.base_link).id] == pytest.approx(model.inertias[1].mass)
+    assert mj.body_mass[mj.body(tulip.base_link).id] == pytest.approx(model.inertias[1].mass)
 
 
 def test_standing_com_and_feet_agree(tulip: Robot) -> None:
@@ -48,7 +48,7 @@ def test_standing_com_and_feet_agree(tulip: Robot) -> None:
     sim.reset(tulip.q_standing_rad, clearance_m=0.0)
     model, data, q = _pinocchio_at(tulip, tulip.q_standing_rad)
     com_pin = pin.centerOfMass(model, data, q)
-    com_mj = sim.data.subtree_com[sim.model.body(tulip.description.base_link).id]
+    com_mj = sim.data.subtree_com[sim.model.body(tulip.base_link).id]
     assert np.linalg.norm(com_mj - com_pin) < 1e-3
     for side in ("left", "right"):
         sole = data.oMf[model.getFrameId(tulip.sole_frame(side))]

@@ -79,7 +79,7 @@ def test_a_joint_pushed_past_its_limit_gets_no_outward_torque(stand: JointTable,
 
 def test_a_shove_that_topples_the_robot_is_detected_and_damped(stand: JointTable, tulip: Robot) -> None:
     sim, player = _player(tulip)
-    torso = sim.model.body(tulip.description.base_link).id
+    torso = sim.model.body(tulip.base_link).id
 
     def shove(k: int, state: RobotState) -> None:
         sim.data.xfrc_applied[torso, :3] = [0.0, 400.0, 0.0] if 1500 <= k < 1700 else 0.0

@@ -6,8 +6,22 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from runtime.robot.description import armature_kgm2, torque_limit_Nm, velocity_limit_rad_s
-from runtime.robot.model import Robot, leg_joint_names
+from runtime.config import load_yaml, validate
+from runtime.robot.description import (
+    RobotDescription,
+    armature_kgm2,
+    torque_limit_Nm,
+    velocity_limit_rad_s,
+)
+from runtime.robot.model import Robot
+from runtime.robot.resolve_v1 import leg_joint_names_v1
+from runtime.robot.side import Side
+from tests.paths import ROBOTS
+
+
+def _description(robot: Robot) -> RobotDescription:
+    """TULip's robot.yaml (version 1) as written."""
+    return validate(RobotDescription, load_yaml(ROBOTS / "tulip" / "robot.yaml"))
 
 
 def test_every_body_is_physically_consistent(tulip: Robot) -> None:
@@ -19,24 +33,26 @@ def test_every_body_is_physically_consistent(tulip: Robot) -> None:
 
 
 def test_joint_order_is_left_leg_right_leg_then_the_rest(tulip: Robot) -> None:
-    assert tulip.joint_names[:12] == leg_joint_names("left") + leg_joint_names("right")
+    assert tulip.joint_names[:12] == leg_joint_names_v1(Side.LEFT) + leg_joint_names_v1(Side.RIGHT)
+    assert tulip.leg_joint_names == tulip.joint_names[:12]
     assert tulip.nq == 16
 
 
 def test_four_90W_motors_and_eight_60W_motors_on_the_legs(tulip: Robot) -> None:
-    motors = [tulip.description.joints[name].motor for name in tulip.leg_joint_names]
+    motors = [_description(tulip).joints[name].motor for name in tulip.leg_joint_names]
     assert motors.count("RE35_90W") == 4
     assert motors.count("RE30_60W") == 8
 
 
 def test_gear_ratios_within_the_papers_66_to_111(tulip: Robot) -> None:
-    ratios = [tulip.description.joints[name].gear_ratio for name in tulip.leg_joint_names]
+    ratios = [_description(tulip).joints[name].gear_ratio for name in tulip.leg_joint_names]
     assert min(ratios) >= 66 and max(ratios) <= 111
 
 
 def test_limits_follow_from_motor_data_and_gears(tulip: Robot) -> None:
-    knee = tulip.description.joints["left_knee"]
-    motor = tulip.description.motors[knee.motor]
+    description = _description(tulip)
+    knee = description.joints["left_knee"]
+    motor = description.motors[knee.motor]
     index = tulip.joint_index("left_knee")
     expected_torque = (
         motor.torque_constant_Nm_per_A * motor.peak_current_A * knee.gear_ratio * knee.gear_efficiency
@@ -47,7 +63,7 @@ def test_limits_follow_from_motor_data_and_gears(tulip: Robot) -> None:
         motor.no_load_speed_rpm / knee.gear_ratio * np.pi / 30
     )
     assert armature_kgm2(knee, motor) == pytest.approx(motor.rotor_inertia_kgm2 * knee.gear_ratio**2)
-    urdf_joint = tulip.urdf.joints["left_knee"]
+    urdf_joint = tulip.tree.joints["left_knee"]
     assert urdf_joint.effort == pytest.approx(expected_torque, rel=0.02)
 
 

@@ -104,4 +104,4 @@ def test_the_loader_of_today_accepts_massless_frames(robot_copy: Path) -> None:
     urdf.write_text(urdf.read_text().replace("</robot>", frames + "</robot>"))
     robot = load_robot(robot_copy)
     mass = sum(inertia.mass for inertia in robot.pinocchio_floating_base.inertias)
-    assert mass == pytest.approx(30.1) and "optical" in robot.urdf.links
+    assert mass == pytest.approx(30.1) and "optical" in robot.tree.links

@@ -474,7 +474,7 @@ def test_vision_yaml_with_a_mistake_is_refused_with_file_and_line(tmp_path: Path
 
 
 def test_vision_config_names_the_robots_cameras(tulip: Robot) -> None:
-    cameras = {camera.frame for camera in tulip.description.cameras}
+    cameras = set(tulip.camera_frames)
     assert set(load_vision_config("tulip").camera_frames) <= cameras
 
 

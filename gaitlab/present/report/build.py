@@ -217,6 +217,11 @@ def _simulate(
         tracking_rms_rad=float(result.tracking_rms_rad),
         torque_peak_ratio=float(result.torque_peak_ratio),
         torque_peak_joint=result.torque_peak_joint,
+        torque_saturation_share=tuple(
+            (robot.joint_names[i], float(result.torque_saturation_share[i]))
+            for i in np.argsort(-result.torque_saturation_share, kind="stable")
+            if result.torque_saturation_share[i] > 0
+        ),
         fell=bool(result.fell),
         max_slip_m=None if result.max_slip_m is None else float(result.max_slip_m),
         safety_events=tuple(

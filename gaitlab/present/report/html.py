@@ -168,6 +168,15 @@ def _simulation_section(summary: GaitSummary, job: Job, images: Sequence[Image])
                 else ""
             ),
         ),
+        (
+            "torque ≥ 95 % of the limit",
+            _e(
+                ", ".join(f"{name} {100 * share:.1f} %" for name, share in sim.torque_saturation_share)
+                + " of the samples"
+            )
+            if sim.torque_saturation_share
+            else "no joint in any sample",
+        ),
         ("foot slip", _e(slip)),
         ("falls", '<span class="fail">FELL</span>' if sim.fell else "none"),
         ("safety events", _e("; ".join(sim.safety_events)) if sim.safety_events else "none"),

@@ -281,7 +281,7 @@ def joint_grid(
         left=0.075, right=0.985, bottom=0.5 / size[1], top=1 - 0.75 / size[1], wspace=0.16, hspace=0.42
     )
     for column, side in enumerate((Side.LEFT, Side.RIGHT)):
-        names = [name for name in robot.leg_joint_names if name.startswith(f"{side.value}_")]
+        names = robot.leg_joints(side)
         for row, name in enumerate(names):
             axes = grid[row, column]
             j = robot.joint_index(name)
@@ -407,9 +407,9 @@ def simulated_joints(analysis: GaitAnalysis, result: PlaybackResult) -> tuple[by
     names = list(robot.joint_names)
     colours = [
         SIDE_COLOURS[Side.LEFT]
-        if n.startswith("left_") and n in robot.leg_joint_names
+        if n in robot.leg_joints(Side.LEFT)
         else SIDE_COLOURS[Side.RIGHT]
-        if n in robot.leg_joint_names
+        if n in robot.leg_joints(Side.RIGHT)
         else "0.55"
         for n in names
     ]

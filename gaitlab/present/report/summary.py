@@ -28,6 +28,8 @@ class SimulationSummary:
     """RMS of q_d − q over the leg joints after the start-up ramp [rad]."""
     torque_peak_ratio: float
     torque_peak_joint: str
+    torque_saturation_share: tuple[tuple[str, float], ...]
+    """(joint, share of the samples at ≥ 95 % of its torque limit) for every joint that reached it, worst first."""
     fell: bool
     max_slip_m: float | None
     safety_events: tuple[str, ...]

@@ -1,4 +1,4 @@
-# expect: 3:1: robot: no robot 'tulp' (did you mean 'tulip'?); known: tulip
+# expect: 3:1: robot: no robot 'tulp' (did you mean 'tulip'?); known: ...tulip... (searched ...
 # fault: misspelt robot
 robot: tulp
 walk:
