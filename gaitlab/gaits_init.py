@@ -173,6 +173,14 @@ def _yaml_text(data: dict[str, Any], header: str) -> str:
     return header + stream.getvalue()
 
 
+def _schema_modeline(out_dir: Path) -> str:
+    """The editor's schema line the shipped phase files start with, where a checkout has the schema."""
+    schema = resources.CHECKOUT / "docs" / "schemas" / "phase-file.schema.json"
+    if not schema.is_file():
+        return ""
+    return f"# yaml-language-server: $schema={Path(os.path.relpath(schema, out_dir.resolve())).as_posix()}\n"
+
+
 def robot_reference(robot: Robot, out_dir: Path) -> str:
     """How a phase file in `out_dir` names the robot: its name when the search path finds this folder,
     else the folder relative to `out_dir`."""
@@ -226,7 +234,7 @@ def gaits_init(
         data = scale_phase_file(
             load_yaml(source).data, scale, reference_name, f"{REFERENCE_ROBOT}/{source.name}"
         )
-        header = (
+        header = _schema_modeline(out_dir) + (
             f"# {target.name} for {robot.name}: written by `gaitlab gaits init`, scaled from {REFERENCE_ROBOT}'s "
             f"{source.name}\n# (docs/robots.md, 'Gaits for a new robot'). Edit freely; `gaitlab check` it.\n"
         )

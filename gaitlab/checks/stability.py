@@ -10,7 +10,12 @@ from gaitlab.checks.result import CheckResult, at_least
 
 
 def stability_checks(analysis: GaitAnalysis, required_margin_m: float) -> list[CheckResult]:
-    """`static_margin` (at least the required margin) and `zmp_margin` (at least 0)."""
+    """`static_margin` (at least the required margin) and `zmp_margin` (at least the robot's
+    `required_zmp_margin_m`: the ZMP excursion its gains are designed against, 20 mm by default).
+
+    A plan whose ZMP merely stays inside the feet passes with a robot on narrow feet (5 cm) and falls
+    in MuJoCo: what the plan leaves out (tracking error, landing, the PD's own torques) moves the ZMP
+    by about that excursion (tests/integration/test_narrow_feet.py)."""
     static, zmp = analysis.static_margin, analysis.zmp_margin
     return [
         at_least(
@@ -26,7 +31,7 @@ def stability_checks(analysis: GaitAnalysis, required_margin_m: float) -> list[C
             analysis,
             "zmp_margin",
             zmp.margin_m,
-            0.0,
+            analysis.robot.required_zmp_margin_m,
             "m",
             "ZMP (full dynamics) inside the support polygon",
             f"edge {zmp.edge_index[int(np.argmin(zmp.margin_m))]}",

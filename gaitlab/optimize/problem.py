@@ -109,7 +109,7 @@ def _initial_joints(
 
 
 def _constrain_sample(problem: _Problem, k: int, phase_index: int, tau: float) -> None:
-    """IK, joint limits, static margin, static torque, clearance and (durations free) speed and ZMP."""
+    """IK, joint limits, static margin, static torque, clearance, ZMP and (durations free) speed."""
     opti, p, q, legs, samples = problem.opti, problem.p, problem.q, problem.legs, problem.samples
     robot = legs.robot
     phase = problem.gait.phases[phase_index]
@@ -137,32 +137,34 @@ def _constrain_sample(problem: _Problem, k: int, phase_index: int, tau: float) -
     if _swing_middle(problem.gait, phase_index, tau):
         _, corners = stance.corners_function(q[:, k], problem.q_other)
         opti.subject_to(corners[:, 2] >= CLEARANCE_M)
-    if problem.durations_free and 0 < tau < 1:
+    if 0 < tau < 1:
         _constrain_speed_and_zmp(problem, k, phase_index, tau, task, polygon)
 
 
 def _constrain_speed_and_zmp(
     problem: _Problem, k: int, phase_index: int, tau: float, task: ca.MX, polygon: SupportPolygon
 ) -> None:
-    """Joint speeds within 90 % of their limits and the cart-table ZMP inside the polygon."""
+    """The cart-table ZMP inside the polygon by the robot's required ZMP margin and `ZMP_SAFETY_M`;
+    with durations free, joint speeds within 90 % of their limits."""
     opti, p, samples, legs = problem.opti, problem.p, problem.samples, problem.legs
     stance = legs.rooted_at(problem.gait.phases[phase_index].stance)
     duration = samples.duration_base[phase_index] + ca.mtimes(
         ca.DM(samples.duration_gain[phase_index][None, :]), p
     )
     delta = samples.delta_base[k] + ca.mtimes(ca.DM(samples.delta_gain[k]), p)
-    _, rate_shape = cosine_profile(np.array([tau]))
-    velocity = delta * float(rate_shape[0]) / duration
-    jacobian = stance.jacobian_function(problem.q[:, k], problem.q_other)
-    qd = opti.variable(12)
-    opti.subject_to(ca.mtimes(jacobian, qd) == velocity)  # rpy rates ≈ ω for the small angles of a gait
-    speed_limit = legs.split(legs.robot.limits.velocity_rad_s)[0]
-    opti.subject_to(opti.bounded(-0.9 * speed_limit, qd, 0.9 * speed_limit))
-    opti.set_initial(qd, 0)
+    if problem.durations_free:
+        _, rate_shape = cosine_profile(np.array([tau]))
+        velocity = delta * float(rate_shape[0]) / duration
+        jacobian = stance.jacobian_function(problem.q[:, k], problem.q_other)
+        qd = opti.variable(12)
+        opti.subject_to(ca.mtimes(jacobian, qd) == velocity)  # rpy rates ≈ ω for the small angles of a gait
+        speed_limit = legs.split(legs.robot.limits.velocity_rad_s)[0]
+        opti.subject_to(opti.bounded(-0.9 * speed_limit, qd, 0.9 * speed_limit))
+        opti.set_initial(qd, 0)
     acceleration = delta[0:3] * float(cosine_profile_acceleration(np.asarray(tau))) / duration**2
     zmp = task[0:2] - task[2] / GRAVITY_M_S2 * acceleration[0:2]
     zmp_residual = polygon.offsets_m - ca.mtimes(ca.DM(polygon.normals), zmp)
-    opti.subject_to(zmp_residual >= ZMP_SAFETY_M)
+    opti.subject_to(zmp_residual >= ZMP_SAFETY_M + legs.robot.required_zmp_margin_m)
 
 
 def _objective(problem: _Problem, spec: PhaseFile, variables: list[FreeVariable], repair: bool) -> ca.MX:

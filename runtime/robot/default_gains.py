@@ -37,7 +37,12 @@ import numpy as np
 if TYPE_CHECKING:
     import pinocchio as pin
 
-STIFFNESS_OVER_GRAVITY = 1 + 0.020 / 0.002
+ZMP_EXCURSION_M = 0.020
+"""e: the unmodelled ZMP excursion the rule is designed against [m]; a gait's plan keeps this margin
+(the `zmp_margin` check), so that the excursion stays inside the feet."""
+COM_ERROR_M = 0.002
+"""ε: the CoM error allowed under that excursion [m]."""
+STIFFNESS_OVER_GRAVITY = 1 + ZMP_EXCURSION_M / COM_ERROR_M
 """s = 1 + e/ε (module docstring): kp at least 11 times the gravity stiffness a joint carries."""
 
 FD_STEP_RAD = 1e-4

@@ -27,7 +27,7 @@ from typing import Annotated, Literal
 from pydantic import Field
 
 from runtime.config import NonNegativeReal, PositiveReal, Real, StrictModel, Vector2, Vector3
-from runtime.robot.default_gains import STIFFNESS_OVER_GRAVITY
+from runtime.robot.default_gains import STIFFNESS_OVER_GRAVITY, ZMP_EXCURSION_M
 from runtime.robot.description import Encoders, Motor
 from runtime.robot.side import Side
 
@@ -192,6 +192,11 @@ class RobotDescriptionV2(StrictModel):
     gains: Gains = Field(default_factory=Gains)
     standing_posture_deg: dict[str, Real] = Field(default_factory=dict)
     required_static_margin_m: NonNegativeReal = 0.01
+    required_zmp_margin_m: NonNegativeReal = Field(
+        default=ZMP_EXCURSION_M,
+        description="ZMP margin a gait's plan must keep [m]: the ZMP excursion the default gains are designed "
+        "against (docs/robots.md), so that the played ZMP stays inside the feet.",
+    )
 
     def joint_order(self) -> list[str]:
         """The robot's actuated joints, in order (locked joints left out)."""

@@ -86,6 +86,7 @@ class Robot:
         }
         self.locked_joints: tuple[str, ...] = tuple(d.locked_joints)
         self.required_static_margin_m = float(d.required_static_margin_m)
+        self.required_zmp_margin_m = float(d.required_zmp_margin_m)
         self.warnings = resolved.warnings
         self.model_hash = model_sha256(resolved)
 
@@ -252,6 +253,7 @@ def model_sha256(resolved: ResolvedRobot) -> str:
         "imu": {"frame": d.imu.frame, "rotation_imu_to_base": _numbers(resolved.rotation_imu_to_base)},
         "cameras": [[c.frame, c.convention] for c in d.cameras],
         "required_static_margin_m": _numbers(d.required_static_margin_m),
+        "required_zmp_margin_m": _numbers(d.required_zmp_margin_m),
     }
     digest = hashlib.sha256(resolved.tree.path.read_bytes())
     digest.update(json.dumps(canonical, sort_keys=True, separators=(",", ":")).encode())

@@ -51,7 +51,7 @@ def _fixed_placements(robot: Robot, q_robot: np.ndarray, stance: Side) -> dict[s
     pin.framesForwardKinematics(model, data, robot.to_pinocchio(q_robot))
     stance_in_base = data.oMf[model.getFrameId(robot.sole_frame(stance))]
     return {
-        "torso": stance_in_base.actInv(data.oMf[model.getFrameId(robot.description.base_link)]),
+        "torso": stance_in_base.actInv(data.oMf[model.getFrameId(robot.base_link)]),
         "swing": stance_in_base.actInv(data.oMf[model.getFrameId(robot.sole_frame(_other(stance)))]),
         "stance_in_base": stance_in_base,
     }
@@ -96,7 +96,7 @@ def _stance_rooted_jacobian_floating(robot: Robot, q_robot: np.ndarray, stance: 
 
     j_stance = frame_jacobian(robot.sole_frame(stance))
     j_swing = frame_jacobian(robot.sole_frame(_other(stance)))
-    j_torso = frame_jacobian(robot.description.base_link)
+    j_torso = frame_jacobian(robot.base_link)
     j_com = pin.jacobianCenterOfMass(model, data, q)
     full = np.vstack([j_com, j_swing[:3], j_torso[3:], j_swing[3:]])
     # Holding the stance sole still: J_S,base v_base + J_S,joints q̇ = 0.
@@ -113,7 +113,7 @@ def _stance_rooted_frame_jacobian_fixed(robot: Robot, q_robot: np.ndarray, stanc
     pin.computeJointJacobians(model, data, q)
     pin.updateFramePlacements(model, data)
     ids = {name: model.getFrameId(name) for name in (robot.sole_frame("left"), robot.sole_frame("right"))}
-    ids["torso"] = model.getFrameId(robot.description.base_link)
+    ids["torso"] = model.getFrameId(robot.base_link)
     stance_id, swing_id = ids[robot.sole_frame(stance)], ids[robot.sole_frame(_other(stance))]
 
     def jac(frame_id: int) -> np.ndarray:

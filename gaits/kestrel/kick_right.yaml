@@ -1,0 +1,16 @@
+# yaml-language-server: $schema=../../docs/schemas/phase-file.schema.json
+# kick_right.yaml for kestrel: written by `gaitlab gaits init`, scaled from tulip's kick_right.yaml
+# (docs/robots.md, 'Gaits for a new robot'). Edit freely; `gaitlab check` it.
+robot: kestrel
+ik_gains: {position_per_s: 150, orientation_per_s: 150}
+description: 'Kick with the right foot. [Scaled from tulip/kick_right.yaml by gaitlab
+  gaits init: lengths x0.759, steps x0.753 forward, x0.556 sideways.]'
+kick:
+  foot: right
+  backswing_m: 0.0607
+  reach_m: 0.1214
+  lift_height_m: 0.0379
+  kick_height_m: 0.0303
+  com_height_m: 0.4474
+  durations_s: {initial: 1.5, backswing: 1.2, kick: 0.35, retract: 0.8, place: 
+      1.0, final: 1.5}
