@@ -25,6 +25,12 @@ def register(commands: Subcommands) -> None:
     init.add_argument(
         "--knee-bend-deg", type=float, default=30.0, help="standing knee bend [deg] (default 30)"
     )
+    init.add_argument(
+        "--com-height-m",
+        type=float,
+        help="solve the standing posture with the IK for this CoM height above the soles [m] "
+        "(default: the knee bend's)",
+    )
     init.set_defaults(run=run_init)
 
 
@@ -39,7 +45,9 @@ def run_info(args: argparse.Namespace) -> int:
 def run_init(args: argparse.Namespace) -> int:
     from gaitlab.robot_init import robot_init
 
-    path, questions = robot_init(args.urdf, args.name, args.out, args.force, args.knee_bend_deg)
+    path, questions = robot_init(
+        args.urdf, args.name, args.out, args.force, args.knee_bend_deg, args.com_height_m
+    )
     print(f"wrote {path}")
     for question in questions:
         print(f"  fill in: {question}")

@@ -131,7 +131,7 @@ def robot_yaml_text(inspection: Inspection, name: str, out_dir: Path) -> str:
     lines += [
         "gains: {control_period_s: 0.001, bandwidth_rad_s: 50, damping_ratio: 1}",
         "",
-        "# Knees bent, hip and ankle pitch each taking half of the bend the other way: soles flat, torso upright.",
+        "# Standing posture: soles flat, torso upright (knees bent, hip and ankle pitch sharing the bend; `robot init --com-height-m` solves it with the IK for a CoM height).",
         "standing_posture_deg:",
     ]
     lines += [f"  {joint}: {_number(angle)}" for joint, angle in inspection.standing_posture_deg.items()]

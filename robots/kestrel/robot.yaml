@@ -99,7 +99,7 @@ default_drive: {armature_kgm2: 0.045}  # filled in: robots/kestrel/README.md, "A
 #   waist                    0.01892            -0          47.3          1.892
 gains: {control_period_s: 0.001, bandwidth_rad_s: 50, damping_ratio: 1}
 
-# Knees bent, hip and ankle pitch each taking half of the bend the other way: soles flat, torso upright.
+# Standing posture: soles flat, torso upright (knees bent, hip and ankle pitch sharing the bend; `robot init --com-height-m` solves it with the IK for a CoM height).
 standing_posture_deg:
   leg_l1: -15
   leg_l4: 30

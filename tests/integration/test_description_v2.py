@@ -47,19 +47,20 @@ def test_tulip_in_version_2_gives_todays_tables_exactly(tmp_path: Path) -> None:
     assert resolved.limit_source == ("motor",) * 16 and resolved.warnings == ()
 
 
-def test_kestrel_example_is_robot_init_output_with_the_armature_filled_in(tmp_path: Path) -> None:
+def test_kestrel_robot_yaml_is_robot_init_output_with_the_armature_filled_in(tmp_path: Path) -> None:
     folder = tmp_path / "kestrel"
     shutil.copytree(ROBOTS / "kestrel", folder)
+    (folder / "robot.yaml").unlink()
     robot_init(folder / "kestrel.urdf", "kestrel", folder)
     written = (folder / "robot.yaml").read_text()
     assert (
         written.replace("default_drive: {armature_kgm2: 0}", ARMATURE_LINE)
-        == (EXAMPLES / "kestrel.yaml").read_text()
+        == (ROBOTS / "kestrel" / "robot.yaml").read_text()
     )
 
 
 def test_kestrel_resolves_with_stable_uncapped_gains_and_urdf_limits(tmp_path: Path) -> None:
-    resolved = resolve_v2(_folder(tmp_path, "kestrel", (EXAMPLES / "kestrel.yaml").read_text()))
+    resolved = resolve_v2(_folder(tmp_path, "kestrel", (ROBOTS / "kestrel" / "robot.yaml").read_text()))
     assert resolved.limit_source == ("urdf",) * 21 and resolved.warnings == ()
     tree = resolved.tree
     assert np.array_equal(resolved.torque_Nm, [tree.joints[n].effort for n in resolved.joint_names])
@@ -76,7 +77,7 @@ def test_kestrel_resolves_with_stable_uncapped_gains_and_urdf_limits(tmp_path: P
 
 
 def test_no_armature_warns_and_the_ankles_are_capped(tmp_path: Path) -> None:
-    text = (EXAMPLES / "kestrel.yaml").read_text().replace(ARMATURE_LINE, "")
+    text = (ROBOTS / "kestrel" / "robot.yaml").read_text().replace(ARMATURE_LINE, "")
     resolved = resolve_v2(_folder(tmp_path, "kestrel", text))
     assert any("armature 0 (not given, not in the URDF) for leg_l3" in str(w) for w in resolved.warnings)
     capped = sorted(name for name, design in resolved.gain_designs.items() if design.capped)
@@ -113,7 +114,7 @@ def test_no_armature_warns_and_the_ankles_are_capped(tmp_path: Path) -> None:
     ],
 )
 def test_faults_name_the_field(tmp_path: Path, old: str, new: str, needle: str, message: str) -> None:
-    text = (EXAMPLES / "kestrel.yaml").read_text()
+    text = (ROBOTS / "kestrel" / "robot.yaml").read_text()
     assert old in text
     text = text.replace(old, new, 1)
     with pytest.raises(InputError) as caught:
@@ -123,7 +124,7 @@ def test_faults_name_the_field(tmp_path: Path, old: str, new: str, needle: str, 
 
 
 def test_a_moving_joint_left_out_is_named_at_its_urdfline_of(tmp_path: Path) -> None:
-    text = (EXAMPLES / "kestrel.yaml").read_text().replace("other_joints: [waist]", "other_joints: []")
+    text = (ROBOTS / "kestrel" / "robot.yaml").read_text().replace("other_joints: [waist]", "other_joints: []")
     with pytest.raises(InputError) as caught:
         resolve_v2(_folder(tmp_path, "kestrel", text))
     (problem,) = caught.value.problems

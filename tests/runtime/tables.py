@@ -8,6 +8,7 @@ import numpy as np
 from runtime.joint_control import gravity_compensation
 from runtime.maths.profile import cosine_profile
 from runtime.robot.model import Robot
+from runtime.robot.side import SIDES
 from runtime.table import COLUMNS, JointTable
 
 
@@ -26,8 +27,11 @@ def synthetic_table(
     sign = np.where(time_s <= half, 1.0, -1.0)
     q = np.tile(robot.q_standing_rad, (n, 1))
     qd = np.zeros((n, robot.nq))
-    for side in ("left", "right"):
-        for joint, direction in ((f"{side}_hip_roll", 1.0), (f"{side}_ankle_roll", -1.0)):
+    for side in SIDES:
+        for joint, direction in (
+            (robot.leg_joint(side, "hip_roll"), 1.0),
+            (robot.leg_joint(side, "ankle_roll"), -1.0),
+        ):
             j = robot.joint_index(joint)
             q[:, j] += direction * sway_rad * shape
             qd[:, j] = direction * sway_rad * sign * rate / half

@@ -497,7 +497,11 @@ def test_handshake_refuses_a_robot_with_another_model(
 ) -> None:
     yaml_path = robot_copy / "robot.yaml"
     text = yaml_path.read_text()  # another revision of the robot: the knee's gain changed
-    yaml_path.write_text(text.replace("kp_Nm_per_rad: 2000, kd_Nms_per_rad: 20}", "kp_Nm_per_rad: 2100, kd_Nms_per_rad: 20}", 1))
+    yaml_path.write_text(
+        text.replace(
+            "kp_Nm_per_rad: 2000, kd_Nms_per_rad: 20}", "kp_Nm_per_rad: 2100, kd_Nms_per_rad: 20}", 1
+        )
+    )
     other = load_robot(robot_copy)
     assert other.model_hash != tulip.model_hash
     with pytest.raises(protocol.ModelMismatchError) as refused:
