@@ -19,12 +19,18 @@ from runtime.table_validation import load_sequence
 from tests.paths import REPOSITORY, ROBOTS
 
 EXAMPLE = REPOSITORY / "docs" / "robot-yaml-v2" / "tulip.yaml"
-BEHAVIOURS = sorted(p.stem for p in (REPOSITORY / "gaits" / "tulip").glob("*.yaml"))
+PLAYED = ("walk_forward", "turn_left", "kick_right")
+"""One behaviour per kind here; `tests/bench/test_bench_default_gains.py` plays every one."""
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("gait", BEHAVIOURS)
+@pytest.mark.parametrize("gait", PLAYED)
 def test_tulip_on_default_gains(exported_tables: Path, tmp_path: Path, gait: str) -> None:
+    plays_on_default_gains(exported_tables, tmp_path, gait)
+
+
+def plays_on_default_gains(exported_tables: Path, tmp_path: Path, gait: str) -> None:
+    """TULip's table of `gait` played on the rule's gains meets the acceptance figures."""
     text = EXAMPLE.read_text()
     text = text[: text.index("gains:\n  overrides:")] + text[text.index("standing_posture_deg:") :]
     folder = tmp_path / "tulip"

@@ -124,7 +124,9 @@ def test_faults_name_the_field(tmp_path: Path, old: str, new: str, needle: str, 
 
 
 def test_a_moving_joint_left_out_is_named_at_its_urdfline_of(tmp_path: Path) -> None:
-    text = (ROBOTS / "kestrel" / "robot.yaml").read_text().replace("other_joints: [waist]", "other_joints: []")
+    text = (
+        (ROBOTS / "kestrel" / "robot.yaml").read_text().replace("other_joints: [waist]", "other_joints: []")
+    )
     with pytest.raises(InputError) as caught:
         resolve_v2(_folder(tmp_path, "kestrel", text))
     (problem,) = caught.value.problems
