@@ -33,9 +33,12 @@ def run_renderer(module: str, request: Path, result: Path) -> dict[str, np.ndarr
         return {key: frames[key] for key in frames.files}
 
 
-def run_gaitlab(*arguments: str, timeout_s: float = 1800) -> subprocess.CompletedProcess[str]:
-    """`gaitlab ARGUMENTS...` in a child process with MUJOCO_GL=egl (unless set); output captured."""
-    environment = dict(os.environ)
+def run_gaitlab(
+    *arguments: str, timeout_s: float = 1800, robots: Path | None = None
+) -> subprocess.CompletedProcess[str]:
+    """`gaitlab ARGUMENTS...` in a child process with MUJOCO_GL=egl (unless set); output captured.
+    With `robots`, that folder comes first on the robot search path (`$GAITLAB_ROBOTS`)."""
+    environment = dict(os.environ) if robots is None else dict(os.environ, GAITLAB_ROBOTS=str(robots))
     environment.setdefault("MUJOCO_GL", "egl")
     code = "import sys; from gaitlab.cli import main; sys.exit(main(sys.argv[1:]))"
     return subprocess.run(

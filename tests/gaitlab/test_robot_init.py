@@ -6,6 +6,7 @@ from __future__ import annotations
 import importlib.util
 import itertools
 import math
+import shutil
 import sys
 from pathlib import Path
 
@@ -191,31 +192,19 @@ def test_init_writes_a_robot_yaml_that_validates(tmp_path: Path, capsys: pytest.
     assert "--force" in capsys.readouterr().err
 
 
+def _kestrel_init(folder: Path, *options: str) -> int:
+    """`gaitlab robot init` on a copy of Kestrel's URDF and meshes in `folder`."""
+    shutil.copytree(KESTREL, folder, ignore=shutil.ignore_patterns("robot.yaml"), dirs_exist_ok=True)
+    return main(
+        ["robot", "init", str(folder / "kestrel.urdf"), "--name", "kestrel", "--out", str(folder), *options]
+    )
+
+
 def test_standing_posture_solved_by_the_ik_for_a_com_height(tmp_path: Path) -> None:
     from gaitlab.robot_info import standing_summary
     from runtime.robot.model import floor_placement_of_base, load_robot
 
-    for name in ("kestrel.urdf", "package.xml"):
-        (tmp_path / name).write_bytes((KESTREL / name).read_bytes())
-    (tmp_path / "meshes").mkdir()
-    for mesh in (KESTREL / "meshes").iterdir():
-        (tmp_path / "meshes" / mesh.name).write_bytes(mesh.read_bytes())
-    assert (
-        main(
-            [
-                "robot",
-                "init",
-                str(tmp_path / "kestrel.urdf"),
-                "--name",
-                "kestrel",
-                "--out",
-                str(tmp_path),
-                "--com-height-m",
-                "0.42",
-            ]
-        )
-        == 0
-    )
+    assert _kestrel_init(tmp_path, "--com-height-m", "0.42") == 0
     robot = load_robot(tmp_path)
     com = standing_summary(robot).position_com_in_world_m  # pinocchio's CoM, the base placed on the floor
     assert com[2] == pytest.approx(0.42, abs=1e-4)  # the posture is written to 1e-4 deg
@@ -227,20 +216,4 @@ def test_standing_posture_solved_by_the_ik_for_a_com_height(tmp_path: Path) -> N
         sole = base * data.oMf[model.getFrameId(robot.sole_frame(side))]
         assert np.allclose(sole.rotation, np.eye(3), atol=1e-6)  # flat on the floor
     assert np.allclose(base.rotation, np.eye(3), atol=1e-6)  # torso upright
-    assert (
-        main(
-            [
-                "robot",
-                "init",
-                str(tmp_path / "kestrel.urdf"),
-                "--name",
-                "kestrel",
-                "--out",
-                str(tmp_path),
-                "--force",
-                "--com-height-m",
-                "0.9",
-            ]
-        )
-        == 2
-    )
+    assert _kestrel_init(tmp_path, "--force", "--com-height-m", "0.9") == 2  # out of reach: said, exit 2

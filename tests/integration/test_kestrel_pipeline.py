@@ -10,10 +10,8 @@ kind), the full sweep of all eleven is `tests/bench/test_bench_kestrel.py`.
 from __future__ import annotations
 
 import math
-import os
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -24,6 +22,7 @@ from runtime.robot.model import Robot, load_robot
 from runtime.sim.playback import play_on_mujoco
 from runtime.table_validation import load_sequence
 from tests.paths import REPOSITORY, ROBOTS
+from tests.rendering import run_gaitlab
 
 ARMATURE_LINE = "default_drive: {armature_kgm2: 0}"
 FILLED_IN = 'default_drive: {armature_kgm2: 0.045}  # filled in: robots/kestrel/README.md, "Actuators"'
@@ -32,17 +31,7 @@ PLAYED = ("walk_forward", "turn_left", "side_step_left", "kick_right")
 
 def gaitlab(robots: Path, *arguments: str) -> subprocess.CompletedProcess[str]:
     """The CLI in a child process, with `robots` first on the robot search path."""
-    environment = dict(os.environ, GAITLAB_ROBOTS=str(robots))
-    code = "import sys; from gaitlab.cli import main; sys.exit(main(sys.argv[1:]))"
-    return subprocess.run(
-        [sys.executable, "-c", code, *arguments],
-        cwd=REPOSITORY,
-        env=environment,
-        capture_output=True,
-        text=True,
-        timeout=1200,
-        check=False,
-    )
+    return run_gaitlab(*arguments, timeout_s=1200, robots=robots)
 
 
 def does_what_it_says(robot: Robot, path: Path) -> None:

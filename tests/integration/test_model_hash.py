@@ -6,16 +6,14 @@ shipped table exported with either form is byte-identical (SHA-256 of each file)
 from __future__ import annotations
 
 import hashlib
-import os
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
 from runtime.robot.model import load_robot
 from tests.paths import REPOSITORY, ROBOTS
+from tests.rendering import run_gaitlab
 
 VERSION_2 = REPOSITORY / "docs" / "robot-yaml-v2" / "tulip.yaml"
 
@@ -56,16 +54,16 @@ def test_every_shipped_table_is_byte_identical_from_either_form(
 ) -> None:
     robots = _tulip_in_version_2(tmp_path)
     out = tmp_path / "tables"
-    code = "import sys; from gaitlab.cli import main; sys.exit(main(sys.argv[1:]))"
-    done = subprocess.run(
-        [sys.executable, "-c", code, "export", str(REPOSITORY / "gaits" / "tulip"), "--out", str(out)]
-        + ["--jobs", "2", "--no-progress"],
-        cwd=REPOSITORY,
-        env=dict(os.environ, GAITLAB_ROBOTS=str(robots)),  # `robot: tulip` now finds the version-2 folder
-        capture_output=True,
-        text=True,
-        timeout=1200,
-        check=False,
+    # `robot: tulip` now finds the version-2 folder first
+    done = run_gaitlab(
+        "export",
+        str(REPOSITORY / "gaits" / "tulip"),
+        "--out",
+        str(out),
+        "--jobs",
+        "2",
+        "--no-progress",
+        robots=robots,
     )
     assert done.returncode == 0, done.stderr
     today, version_2 = _digests(exported_tables), _digests(out)

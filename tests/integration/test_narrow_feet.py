@@ -5,9 +5,7 @@ default gains are designed against) and refuses it; TULip's own feet keep 21 mm.
 
 from __future__ import annotations
 
-import os
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -17,23 +15,16 @@ from runtime.sim.playback import play_on_mujoco
 from runtime.table import read_table
 from runtime.table_validation import load_sequence
 from tests.paths import REPOSITORY
+from tests.rendering import run_gaitlab
 
 WIDE = "[[0.10, 0.05], [-0.10, 0.05], [-0.10, -0.05], [0.10, -0.05]]"
 NARROW = "[[0.10, 0.025], [-0.10, 0.025], [-0.10, -0.025], [0.10, -0.025]]"
 KICK = REPOSITORY / "gaits" / "tulip" / "kick_right.yaml"
 
 
-def _gaitlab(robots: Path, *arguments: str) -> subprocess.CompletedProcess[str]:
-    code = "import sys; from gaitlab.cli import main; sys.exit(main(sys.argv[1:]))"
-    return subprocess.run(
-        [sys.executable, "-c", code, *arguments],
-        cwd=REPOSITORY,
-        env=dict(os.environ, GAITLAB_ROBOTS=str(robots)),  # `robot: tulip` finds the narrow copy
-        capture_output=True,
-        text=True,
-        timeout=600,
-        check=False,
-    )
+def gaitlab(robots: Path, *arguments: str) -> subprocess.CompletedProcess[str]:
+    """The CLI in a child process, with `robots` first on the robot search path."""
+    return run_gaitlab(*arguments, timeout_s=1200, robots=robots)
 
 
 @pytest.mark.slow
@@ -42,9 +33,9 @@ def test_the_kick_on_narrow_feet_is_refused_and_would_fall(robot_copy: Path, tmp
     text = yaml_path.read_text()
     assert text.count(WIDE) == 2
     yaml_path.write_text(text.replace(WIDE, NARROW))
-    checked = _gaitlab(robot_copy.parent, "check", str(KICK), "--no-progress", "--format", "json")
+    checked = gaitlab(robot_copy.parent, "check", str(KICK), "--no-progress", "--format", "json")
     assert checked.returncode == 1, checked.stdout + checked.stderr
-    exported = _gaitlab(robot_copy.parent, "export", str(KICK), "--out", str(tmp_path), "--no-progress")
+    exported = gaitlab(robot_copy.parent, "export", str(KICK), "--out", str(tmp_path), "--no-progress")
     assert exported.returncode == 1 and "check failed (zmp_margin)" in exported.stderr
     table_path = tmp_path / "kick_right.table.npz"
     (zmp,) = [c for c in read_table(table_path).metadata["checks"]["checks"] if c["name"] == "zmp_margin"]

@@ -12,7 +12,6 @@ z up). Lengths [m], angles [rad], times [s], torques [N·m].
 
 from __future__ import annotations
 
-import os
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from functools import cached_property
@@ -365,24 +364,18 @@ def urdf_with_absolute_mesh_paths(urdf_path: Path) -> tuple[str | None, list[str
     """The URDF's text with every `<mesh filename>` made absolute, or None when all already are;
     and the mesh references that resolve to no file.
 
-    A relative path is taken from the URDF's folder; `package://<package>/<path>` is looked for as
-    `<folder>/<path>`, `<folder>/../<package>/<path>` and under each `$ROS_PACKAGE_PATH` entry.
-    (Rerun's URDF loader resolves `package://` only through ROS_PACKAGE_PATH, and logs no mesh,
-    with a mere warning, for a path it cannot find.)"""
-    folder = urdf_path.resolve().parent
+    Meshes are found as the robot's loader finds them (`runtime.robot.meshes.candidate_paths`: the
+    URDF's folder tree, `$GAITLAB_PACKAGE_PATH`, `$ROS_PACKAGE_PATH`). (Rerun's URDF loader resolves
+    `package://` only through ROS_PACKAGE_PATH, and logs no mesh, with a mere warning, for a path it
+    cannot find.)"""
+    from runtime.robot.meshes import candidate_paths, search_folders
+
     tree = ET.parse(urdf_path)
     changed, missing = False, []
-    roots = [Path(p) for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
+    folders = search_folders()
     for mesh in tree.getroot().iter("mesh"):
         name = mesh.get("filename", "")
-        if name.startswith("package://"):
-            package, _, rest = name.removeprefix("package://").partition("/")
-            candidates = [folder / rest, folder.parent / package / rest] + [r / package / rest for r in roots]
-        elif name.startswith("file://"):
-            candidates = [Path(name.removeprefix("file://"))]
-        else:
-            candidates = [folder / name]
-        found = next((c for c in candidates if c.is_file()), None)
+        found = next((c for c in candidate_paths(name, urdf_path, folders) if c.is_file()), None)
         if found is None:
             missing.append(name)
             continue
