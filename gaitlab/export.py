@@ -18,10 +18,11 @@ from pathlib import Path
 
 import numpy as np
 
-from gaitlab import __version__
+from gaitlab import __version__, strict_json
 from gaitlab.analysis import GaitAnalysis, analyser_for
 from gaitlab.checks.registry import run_checks
 from gaitlab.checks.result import GaitReport
+from gaitlab.contact import planned_contact
 from gaitlab.executor import Executor, LocalExecutor, Progress, run_all
 from gaitlab.files import write_atomically
 from gaitlab.phases.load import load_gait
@@ -33,8 +34,9 @@ FORMATS = ("npz", "csv")
 
 
 def build_table(analysis: GaitAnalysis, report: GaitReport) -> JointTable:
-    """The joint table of an analysed, checked gait."""
+    """The joint table of an analysed, checked gait (the newest format: with the planned contact)."""
     gait, robot, trajectory, ik = analysis.gait, analysis.robot, analysis.trajectory, analysis.ik
+    contact = planned_contact(analysis)
     displacement = trajectory.net_displacement
     starts = phase_start_times_s(gait)
     arrays = {
@@ -53,6 +55,11 @@ def build_table(analysis: GaitAnalysis, report: GaitReport) -> JointTable:
         "zmp_margin_m": analysis.zmp_margin.margin_m,
         "transform_left_sole_to_world": trajectory.transform_left_sole_to_world,
         "transform_right_sole_to_world": trajectory.transform_right_sole_to_world,
+        "tau_feedforward_Nm": contact.tau_feedforward_Nm,
+        "force_left_in_world_N": contact.force_left_in_world_N,
+        "force_right_in_world_N": contact.force_right_in_world_N,
+        "cop_left_in_world_m": contact.cop_left_in_world_m,
+        "cop_right_in_world_m": contact.cop_right_in_world_m,
     }
     metadata = {
         "tool": "gaitlab",
@@ -73,6 +80,7 @@ def build_table(analysis: GaitAnalysis, report: GaitReport) -> JointTable:
             "dyaw_rad": displacement.dyaw_rad,
         },
         "required_static_margin_m": gait.required_static_margin_m,
+        "stability": gait.stability.value,
         "phases": [
             {
                 "name": p.name,
@@ -85,7 +93,7 @@ def build_table(analysis: GaitAnalysis, report: GaitReport) -> JointTable:
         ],
         "checks": report.to_dict(),
     }
-    return JointTable(arrays, json.loads(json.dumps(metadata)))
+    return JointTable(arrays, json.loads(strict_json.dumps(metadata)))
 
 
 def encode_csv(table: JointTable) -> bytes:
@@ -102,7 +110,7 @@ def encode_csv(table: JointTable) -> bytes:
         else:
             columns.extend((f"{name}.{i}{j}", array[:, i, j]) for i in range(3) for j in range(4))
     text = io.StringIO()
-    text.write("# " + json.dumps(table.metadata, sort_keys=True) + "\n")
+    text.write("# " + strict_json.dumps(table.metadata, sort_keys=True) + "\n")
     writer = csv.writer(text, lineterminator="\n")
     writer.writerow([name for name, _ in columns])
     data = np.column_stack([values.astype(float) for _, values in columns])

@@ -111,3 +111,11 @@ standing_posture_deg:
   right_ankle_pitch: -15
 
 required_static_margin_m: 0.01
+
+# ZMP margin a static gait's plan must keep (docs/robots.md). Not the 20 mm default, which the default
+# gains are designed against: TULip has its own gains, and its kicks (0.20 m reach) keep 8.6 mm and
+# play in MuJoCo without a fall with the inverse dynamics fed forward (docs/soccer.md).
+required_zmp_margin_m: 0.008
+
+# Friction a dynamic gait may rely on (robots/tulip/README.md, "Ground contact").
+ground_friction_coefficient: 0.6

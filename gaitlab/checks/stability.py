@@ -16,7 +16,7 @@ def stability_checks(analysis: GaitAnalysis, required_margin_m: float) -> list[C
     A plan whose ZMP merely stays inside the feet passes with a robot on narrow feet (5 cm) and falls
     in MuJoCo: what the plan leaves out (tracking error, landing, the PD's own torques) moves the ZMP
     by about that excursion (tests/integration/test_narrow_feet.py)."""
-    static, zmp = analysis.static_margin, analysis.zmp_margin
+    static = analysis.static_margin
     return [
         at_least(
             analysis,
@@ -27,13 +27,19 @@ def stability_checks(analysis: GaitAnalysis, required_margin_m: float) -> list[C
             "CoM ground projection inside the support polygon",
             f"edge {static.edge_index[int(np.argmin(static.margin_m))]}",
         ),
-        at_least(
-            analysis,
-            "zmp_margin",
-            zmp.margin_m,
-            analysis.robot.required_zmp_margin_m,
-            "m",
-            "ZMP (full dynamics) inside the support polygon",
-            f"edge {zmp.edge_index[int(np.argmin(zmp.margin_m))]}",
-        ),
+        zmp_margin_check(analysis, analysis.robot.required_zmp_margin_m),
     ]
+
+
+def zmp_margin_check(analysis: GaitAnalysis, required_m: float) -> CheckResult:
+    """`zmp_margin`: the full-dynamics ZMP inside the support polygon by `required_m` at every sample."""
+    zmp = analysis.zmp_margin
+    return at_least(
+        analysis,
+        "zmp_margin",
+        zmp.margin_m,
+        required_m,
+        "m",
+        "ZMP (full dynamics) inside the support polygon",
+        f"edge {zmp.edge_index[int(np.argmin(zmp.margin_m))]}",
+    )

@@ -94,12 +94,79 @@ def _legs() -> list[tuple[str, str, Joint]]:
         # Outward roll is positive on the left, negative on the right; yaw likewise (toes out).
         out_lo, out_hi = (-0.4, 0.8) if sign > 0 else (-0.8, 0.4)
         chain = [
-            ("hip_bracket", Joint(f"leg_{side}1", "pelvis", f"hip_bracket_{side}", (0.0, sign * 0.05, -0.055), (0, 1, 0), -2.2, 1.0)),
-            ("hip_block", Joint(f"leg_{side}2", f"hip_bracket_{side}", f"hip_block_{side}", (0.0, 0.0, -0.035), (1, 0, 0), out_lo, out_hi)),
-            ("thigh", Joint(f"leg_{side}3", f"hip_block_{side}", f"thigh_{side}", (0.0, 0.0, -0.035), (0, 0, 1), out_lo, out_hi)),
-            ("shin", Joint(f"leg_{side}4", f"thigh_{side}", f"shin_{side}", (0.0, 0.0, -0.17), (0, 1, 0), 0.0, 2.4, XH540_W270)),
-            ("ankle_block", Joint(f"leg_{side}5", f"shin_{side}", f"ankle_block_{side}", (0.0, 0.0, -0.20), (0, 1, 0), -1.2, 1.0)),
-            ("foot", Joint(f"leg_{side}6", f"ankle_block_{side}", f"foot_{side}", (0.0, 0.0, 0.0), (1, 0, 0), -0.6, 0.6)),
+            (
+                "hip_bracket",
+                Joint(
+                    f"leg_{side}1",
+                    "pelvis",
+                    f"hip_bracket_{side}",
+                    (0.0, sign * 0.05, -0.055),
+                    (0, 1, 0),
+                    -2.2,
+                    1.0,
+                ),
+            ),
+            (
+                "hip_block",
+                Joint(
+                    f"leg_{side}2",
+                    f"hip_bracket_{side}",
+                    f"hip_block_{side}",
+                    (0.0, 0.0, -0.035),
+                    (1, 0, 0),
+                    out_lo,
+                    out_hi,
+                ),
+            ),
+            (
+                "thigh",
+                Joint(
+                    f"leg_{side}3",
+                    f"hip_block_{side}",
+                    f"thigh_{side}",
+                    (0.0, 0.0, -0.035),
+                    (0, 0, 1),
+                    out_lo,
+                    out_hi,
+                ),
+            ),
+            (
+                "shin",
+                Joint(
+                    f"leg_{side}4",
+                    f"thigh_{side}",
+                    f"shin_{side}",
+                    (0.0, 0.0, -0.17),
+                    (0, 1, 0),
+                    0.0,
+                    2.4,
+                    XH540_W270,
+                ),
+            ),
+            (
+                "ankle_block",
+                Joint(
+                    f"leg_{side}5",
+                    f"shin_{side}",
+                    f"ankle_block_{side}",
+                    (0.0, 0.0, -0.20),
+                    (0, 1, 0),
+                    -1.2,
+                    1.0,
+                ),
+            ),
+            (
+                "foot",
+                Joint(
+                    f"leg_{side}6",
+                    f"ankle_block_{side}",
+                    f"foot_{side}",
+                    (0.0, 0.0, 0.0),
+                    (1, 0, 0),
+                    -0.6,
+                    0.6,
+                ),
+            ),
         ]
         out += [(side, body, joint) for body, joint in chain]
     return out
@@ -110,9 +177,45 @@ def _arms() -> list[tuple[str, str, Joint]]:
     for side, sign in (("l", 1.0), ("r", -1.0)):
         out_lo, out_hi = (-0.2, 1.6) if sign > 0 else (-1.6, 0.2)
         chain = [
-            ("shoulder", Joint(f"arm_{side}1", "chest", f"shoulder_{side}", (0.0, sign * 0.095, 0.17), (0, 1, 0), -3.1, 3.1, MX64)),
-            ("upper_arm", Joint(f"arm_{side}2", f"shoulder_{side}", f"upper_arm_{side}", (0.0, sign * 0.03, 0.0), (1, 0, 0), out_lo, out_hi, MX64)),
-            ("forearm", Joint(f"arm_{side}3", f"upper_arm_{side}", f"forearm_{side}", (0.0, 0.0, -0.12), (0, 1, 0), -2.3, 0.0, MX64)),
+            (
+                "shoulder",
+                Joint(
+                    f"arm_{side}1",
+                    "chest",
+                    f"shoulder_{side}",
+                    (0.0, sign * 0.095, 0.17),
+                    (0, 1, 0),
+                    -3.1,
+                    3.1,
+                    MX64,
+                ),
+            ),
+            (
+                "upper_arm",
+                Joint(
+                    f"arm_{side}2",
+                    f"shoulder_{side}",
+                    f"upper_arm_{side}",
+                    (0.0, sign * 0.03, 0.0),
+                    (1, 0, 0),
+                    out_lo,
+                    out_hi,
+                    MX64,
+                ),
+            ),
+            (
+                "forearm",
+                Joint(
+                    f"arm_{side}3",
+                    f"upper_arm_{side}",
+                    f"forearm_{side}",
+                    (0.0, 0.0, -0.12),
+                    (0, 1, 0),
+                    -2.3,
+                    0.0,
+                    MX64,
+                ),
+            ),
         ]
         out += [(side, body, joint) for body, joint in chain]
     return out
@@ -131,7 +234,13 @@ FRAMES = [
     Joint("base_joint", "base_link", "pelvis", (0.0, 0.0, 0.0)),
     Joint("imu_joint", "pelvis", "imu_link", (-0.02, 0.0, 0.03), rpy=(math.pi, 0.0, HALF_PI)),
     Joint("camera_joint", "head", "camera_link", (0.045, 0.0, 0.05)),
-    Joint("camera_optical_joint", "camera_link", "camera_optical_frame", (0.0, 0.0, 0.0), rpy=(-HALF_PI, 0.0, -HALF_PI)),
+    Joint(
+        "camera_optical_joint",
+        "camera_link",
+        "camera_optical_frame",
+        (0.0, 0.0, 0.0),
+        rpy=(-HALF_PI, 0.0, -HALF_PI),
+    ),
     Joint("ft_l_joint", "foot_l", "ft_sensor_l", (0.0, 0.0, -0.018)),
     Joint("ft_r_joint", "foot_r", "ft_sensor_r", (0.0, 0.0, -0.018)),
 ]
@@ -144,7 +253,12 @@ def rounded_box(size_m: tuple[float, float, float], radius_m: float, segments: i
     hx, hy, hz = (s * MM_PER_M / 2 for s in size_m)
     r = min(radius_m * MM_PER_M, hx, hy)
     outline = []
-    for cx, cy, start in ((hx - r, hy - r, 0.0), (-hx + r, hy - r, HALF_PI), (-hx + r, -hy + r, math.pi), (hx - r, -hy + r, 1.5 * math.pi)):
+    for cx, cy, start in (
+        (hx - r, hy - r, 0.0),
+        (-hx + r, hy - r, HALF_PI),
+        (-hx + r, -hy + r, math.pi),
+        (hx - r, -hy + r, 1.5 * math.pi),
+    ):
         for k in range(segments + 1):
             angle = start + HALF_PI * k / segments
             outline.append((cx + r * math.cos(angle), cy + r * math.sin(angle)))
@@ -194,9 +308,7 @@ def _mesh(name: str) -> str:
 
 def _link(name: str, body: Body, collision_mesh: str | None = None) -> str:
     ixx, iyy, izz = body.inertia()
-    collision = (
-        _mesh(collision_mesh) if collision_mesh else f'<box size="{_v(body.size_m)}"/>'
-    )
+    collision = _mesh(collision_mesh) if collision_mesh else f'<box size="{_v(body.size_m)}"/>'
     return f"""  <link name="{name}">
     <inertial>
       <origin xyz="{_v(body.centre_m)}" rpy="0 0 0"/>
@@ -276,9 +388,13 @@ def urdf_text() -> str:
 
 def meshes() -> dict[str, bytes]:
     """File name → binary STL of every mesh."""
-    out = {f"{b.mesh}.stl": binary_stl(rounded_box(b.size_m, b.corner_radius_m), b.mesh) for b in BODIES.values()}
+    out = {
+        f"{b.mesh}.stl": binary_stl(rounded_box(b.size_m, b.corner_radius_m), b.mesh) for b in BODIES.values()
+    }
     foot = BODIES["foot"]
-    out[f"{FOOT_COLLISION}.stl"] = binary_stl(rounded_box(foot.size_m, foot.corner_radius_m, 6), FOOT_COLLISION)
+    out[f"{FOOT_COLLISION}.stl"] = binary_stl(
+        rounded_box(foot.size_m, foot.corner_radius_m, 6), FOOT_COLLISION
+    )
     return out
 
 

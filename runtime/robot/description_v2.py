@@ -197,6 +197,11 @@ class RobotDescriptionV2(StrictModel):
         description="ZMP margin a gait's plan must keep [m]: the ZMP excursion the default gains are designed "
         "against (docs/robots.md), so that the played ZMP stays inside the feet.",
     )
+    ground_friction_coefficient: PositiveReal = Field(
+        default=0.6,
+        description="Coulomb friction coefficient μ between the soles and the ground that dynamic gaits "
+        "may rely on: the tangential contact force stays within μ times the normal force.",
+    )
 
     def joint_order(self) -> list[str]:
         """The robot's actuated joints, in order (locked joints left out)."""

@@ -87,6 +87,7 @@ class Robot:
         self.locked_joints: tuple[str, ...] = tuple(d.locked_joints)
         self.required_static_margin_m = float(d.required_static_margin_m)
         self.required_zmp_margin_m = float(d.required_zmp_margin_m)
+        self.ground_friction_coefficient = float(d.ground_friction_coefficient)
         self.warnings = resolved.warnings
         self.model_hash = model_sha256(resolved)
 

@@ -176,4 +176,6 @@ def v1_as_v2(d: RobotDescription) -> RobotDescriptionV2:
         ),
         standing_posture_deg=d.standing_posture_deg,
         required_static_margin_m=d.required_static_margin_m,
+        required_zmp_margin_m=d.required_zmp_margin_m,
+        ground_friction_coefficient=d.ground_friction_coefficient,
     )
