@@ -18,6 +18,8 @@ set wider apart (`step_width_m` = standing width + 2, then 4 cm: narrow hips put
 turning or side stepping), then each of those with steps of 1/2 and 1/3 of the length or turn and as
 many more swings as keep the total (displacement (N − 1)·Δ, `runtime.phases.compose`). The first
 variant that passes is written; when none does, the scaled file is written and its failures reported.
+A kick that fails is tried again with 80 % and then 60 % of its scaled reach (the strike moves the
+ZMP most: Kestrel's 0.15 m kick keeps 17 mm of the 20 mm its default gains ask for, 0.12 m keeps 25).
 """
 
 from __future__ import annotations
@@ -142,8 +144,19 @@ SUBDIVISIONS = (1, 2, 3)
 """Steps divided into this many swings each, keeping the total, for a walk that fails as scaled."""
 
 
+KICK_REACHES = (1.0, 0.8, 0.6)
+"""Shares of the scaled reach tried for a kick that fails as scaled."""
+
+
 def variants(data: dict[str, Any], standing_width_m: float) -> list[dict[str, Any]]:
-    """The scaled phase file first, then the retries of the module docstring (walks only)."""
+    """The scaled phase file first, then the retries of the module docstring (walks and kicks)."""
+    if "kick" in data:
+        out = []
+        for share in KICK_REACHES:
+            variant = _deep_copy(data)
+            variant["kick"]["reach_m"] = round(float(data["kick"]["reach_m"]) * share, 4)
+            out.append(variant)
+        return out
     walk = data.get("walk")
     if walk is None:
         return [data]

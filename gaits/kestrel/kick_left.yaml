@@ -13,5 +13,5 @@ kick:
   lift_height_m: 0.0379
   kick_height_m: 0.0303
   com_height_m: 0.4474
-  durations_s: {initial: 1.5, backswing: 1.2, kick: 0.35, retract: 0.8, place: 
-      1.0, final: 1.5}
+  durations_s: {initial: 1.0, backswing: 1.0, kick: 0.35, retract: 0.6, place: 
+      0.6, final: 1.0}

@@ -3,8 +3,8 @@
 Kestrel's URDF and meshes are copied into a fresh folder; `robot init` writes robot.yaml, the one value it
 asks for (the servos' armature) is filled in, and `robot info`, `gaits init`, `check`, `export` and `play`
 run as a user runs them. Every behaviour must do what it says within 5 % without a fall and without a
-joint at >= 95 % of its torque limit in more than 1 % of the samples; here four of them play (one per
-kind), the full sweep of all eleven is `tests/bench/test_bench_kestrel.py`.
+joint at >= 95 % of its torque limit in more than 1 % of the samples; here five of them play (one per
+kind, one dynamic), the full sweep of all of them is `tests/bench/test_bench_kestrel.py`.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ from tests.rendering import run_gaitlab
 
 ARMATURE_LINE = "default_drive: {armature_kgm2: 0}"
 FILLED_IN = 'default_drive: {armature_kgm2: 0.045}  # filled in: robots/kestrel/README.md, "Actuators"'
-PLAYED = ("walk_forward", "turn_left", "side_step_left", "kick_right")
+PLAYED = ("walk_forward", "turn_left", "side_step_left", "kick_right", "walk_forward_dynamic")
 
 
 def gaitlab(robots: Path, *arguments: str) -> subprocess.CompletedProcess[str]:
@@ -93,7 +93,8 @@ def tables(pipeline: Path) -> Path:
     robots, gaits, out = pipeline / "robots", pipeline / "gaits", pipeline / "tables"
     init = gaitlab(robots, "gaits", "init", "kestrel", "--out", str(gaits), "--jobs", "2")
     assert init.returncode == 0, init.stdout + init.stderr
-    assert "11 of 11 behaviours pass gaitlab check" in init.stdout
+    behaviours = len(list((REPOSITORY / "gaits" / "tulip").glob("*.yaml")))  # the reference's, scaled
+    assert f"{behaviours} of {behaviours} behaviours pass gaitlab check" in init.stdout
     check = gaitlab(robots, "check", str(gaits), "--jobs", "2", "--no-progress")
     assert check.returncode == 0, check.stdout + check.stderr
     export = gaitlab(robots, "export", str(gaits), "--out", str(out), "--jobs", "2", "--no-progress")
