@@ -11,11 +11,11 @@ from gaitlab.checks.result import CheckResult, at_least
 
 def stability_checks(analysis: GaitAnalysis, required_margin_m: float) -> list[CheckResult]:
     """`static_margin` (at least the required margin) and `zmp_margin` (at least the robot's
-    `required_zmp_margin_m`: the ZMP excursion its gains are designed against, 20 mm by default).
+    `required_zmp_margin_m`: the ZMP excursion the plan leaves to the controller, 20 mm by default,
+    what default gains are designed against).
 
-    A plan whose ZMP merely stays inside the feet passes with a robot on narrow feet (5 cm) and falls
-    in MuJoCo: what the plan leaves out (tracking error, landing, the PD's own torques) moves the ZMP
-    by about that excursion (tests/integration/test_narrow_feet.py)."""
+    A plan whose ZMP merely stays inside the feet is not enough: TULip on 5 cm wide feet keeps 11 mm
+    and falls when only static gravity is fed forward (tests/integration/test_narrow_feet.py)."""
     static = analysis.static_margin
     return [
         at_least(

@@ -1,7 +1,12 @@
-"""The narrow-footed robot of issue 13: TULip on a 5 cm wide contact rectangle. Its kick's plan keeps
-the ZMP 11 mm inside the stance foot, which passed the old `zmp_margin` check (limit 0), and it falls
-in MuJoCo. The check now asks for the robot's `required_zmp_margin_m` (the 20 mm ZMP excursion the
-default gains are designed against) and refuses it; TULip's own feet keep 21 mm."""
+"""The narrow-footed robot of issue 13: TULip on a 5 cm wide contact rectangle, which passed every check
+(a ZMP check with limit 0) and fell in every MuJoCo run. The check now asks for the robot's
+`required_zmp_margin_m`, the ZMP excursion the plan leaves to the controller:
+
+- TULip's 0.20 m kick puts the ZMP 11 mm outside the narrow stance foot: refused, and it falls;
+- the gentler 0.16 m kick of before keeps 11 mm inside it: more than TULip's 8 mm, and it plays without a
+  fall with the table's inverse dynamics fed forward, while with static gravity alone fed forward (the
+  case the 20 mm default margin of robots on default gains is designed against) the same table falls.
+"""
 
 from __future__ import annotations
 
@@ -10,6 +15,7 @@ from pathlib import Path
 
 import pytest
 
+from runtime.joint_control import GravitySource
 from runtime.robot.model import load_robot
 from runtime.sim.playback import play_on_mujoco
 from runtime.table import read_table
@@ -20,6 +26,14 @@ from tests.rendering import run_gaitlab
 WIDE = "[[0.10, 0.05], [-0.10, 0.05], [-0.10, -0.05], [0.10, -0.05]]"
 NARROW = "[[0.10, 0.025], [-0.10, 0.025], [-0.10, -0.025], [0.10, -0.025]]"
 KICK = REPOSITORY / "gaits" / "tulip" / "kick_right.yaml"
+GENTLER = (
+    ("reach_m: 0.20", "reach_m: 0.16"),
+    (
+        "durations_s: {initial: 1.0, backswing: 1.0, kick: 0.35, retract: 0.6, place: 0.6, final: 1.0}",
+        "durations_s: {initial: 1.5, backswing: 1.2, kick: 0.35, retract: 0.8, place: 1.0, final: 1.5}",
+    ),
+)
+"""The shipped kick of before main's 0.20 m (reach and durations)."""
 
 
 def gaitlab(robots: Path, *arguments: str) -> subprocess.CompletedProcess[str]:
@@ -27,20 +41,49 @@ def gaitlab(robots: Path, *arguments: str) -> subprocess.CompletedProcess[str]:
     return run_gaitlab(*arguments, timeout_s=1200, robots=robots)
 
 
-@pytest.mark.slow
-def test_the_kick_on_narrow_feet_is_refused_and_would_fall(robot_copy: Path, tmp_path: Path) -> None:
+@pytest.fixture
+def narrow(robot_copy: Path) -> Path:
+    """The TULip copy on 5 cm wide feet."""
     yaml_path = robot_copy / "robot.yaml"
     text = yaml_path.read_text()
     assert text.count(WIDE) == 2
     yaml_path.write_text(text.replace(WIDE, NARROW))
-    checked = gaitlab(robot_copy.parent, "check", str(KICK), "--no-progress", "--format", "json")
+    return robot_copy
+
+
+def _zmp_check(table_path: Path) -> dict[str, float]:
+    (zmp,) = [c for c in read_table(table_path).metadata["checks"]["checks"] if c["name"] == "zmp_margin"]
+    return zmp
+
+
+@pytest.mark.slow
+def test_the_kick_whose_zmp_leaves_the_narrow_foot_is_refused_and_falls(narrow: Path, tmp_path: Path) -> None:
+    checked = gaitlab(narrow.parent, "check", str(KICK), "--no-progress", "--format", "json")
     assert checked.returncode == 1, checked.stdout + checked.stderr
-    exported = gaitlab(robot_copy.parent, "export", str(KICK), "--out", str(tmp_path), "--no-progress")
+    exported = gaitlab(narrow.parent, "export", str(KICK), "--out", str(tmp_path), "--no-progress")
     assert exported.returncode == 1 and "check failed (zmp_margin)" in exported.stderr
     table_path = tmp_path / "kick_right.table.npz"
-    (zmp,) = [c for c in read_table(table_path).metadata["checks"]["checks"] if c["name"] == "zmp_margin"]
-    assert 0 < zmp["worst"] < zmp["limit"] == pytest.approx(0.02)  # inside the foot: the old check passed
-    robot = load_robot(robot_copy)
-    assert robot.required_zmp_margin_m == pytest.approx(0.02)
-    result = play_on_mujoco(robot, load_sequence([table_path], robot, robot.control_period_s))
-    assert result.fell
+    zmp = _zmp_check(table_path)
+    robot = load_robot(narrow)
+    assert zmp["worst"] < 0 < zmp["limit"] == robot.required_zmp_margin_m
+    assert play_on_mujoco(robot, load_sequence([table_path], robot, robot.control_period_s)).fell
+
+
+@pytest.mark.slow
+def test_a_kick_inside_the_margin_plays_with_its_inverse_dynamics_not_on_gravity_alone(
+    narrow: Path, tmp_path: Path
+) -> None:
+    text = KICK.read_text()
+    for old, new in GENTLER:
+        assert text.count(old) == 1
+        text = text.replace(old, new)
+    kick = tmp_path / "kick_right.yaml"
+    kick.write_text(text)
+    exported = gaitlab(narrow.parent, "export", str(kick), "--out", str(tmp_path), "--no-progress")
+    assert exported.returncode == 0, exported.stderr
+    table_path = tmp_path / "kick_right.table.npz"
+    robot = load_robot(narrow)
+    assert robot.required_zmp_margin_m <= _zmp_check(table_path)["worst"] < 0.02  # passes, below 20 mm
+    tables = load_sequence([table_path], robot, robot.control_period_s)
+    assert not play_on_mujoco(robot, tables).fell
+    assert play_on_mujoco(robot, tables, gravity=GravitySource.GRAVITY).fell
