@@ -54,4 +54,6 @@ def plays_on_default_gains(exported_tables: Path, tmp_path: Path, gait: str) -> 
     (table,) = tables  # what the plan itself asks: the kicks' strike, 2.0 % of the samples at the knee
     planned = (np.abs(table.arrays["tau_feedforward_Nm"]) >= 0.95 * robot.limits.torque_Nm).mean(axis=0)
     allowed = np.maximum(0.01, planned)
-    assert np.all(saturated <= allowed), dict(zip(robot.joint_names, zip(saturated, planned), strict=True))
+    assert np.all(saturated <= allowed), dict(
+        zip(robot.joint_names, zip(saturated, planned, strict=True), strict=True)
+    )
