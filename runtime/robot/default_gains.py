@@ -20,9 +20,10 @@ that leg's sole for leg joints, of the robot on its fixed torso for the others):
 
 which for ζ = 1 holds while ω T < 2ζ / (1 + 4 g ζ²) (= 2/9 for g = 2). The stiffness factor
 s = 1 + e/ε: the stance ankle must hold the CoM within ε = 2 mm while the unmodelled torque m g e
-of a ZMP excursion e = 20 mm (what the retimed gaits allow) acts against kp − K_g, since the table's
-feed-forward is static gravity only: δ = m g e/(kp − K_g), CoM error h δ = e/(s − 1) with K_g = m g h. A joint whose ω must exceed
-that to carry its gravity load is capped there and reported (`GainDesign.capped`).
+of a ZMP excursion e = 20 mm (what the retimed gaits allow) acts against kp − K_g, were only static
+gravity fed forward (version-1 tables; version 2 feeds the plan's inverse dynamics forward, which
+leaves less unmodelled): δ = m g e/(kp − K_g), CoM error h δ = e/(s − 1) with K_g = m g h. A joint
+whose ω must exceed that to carry its gravity load is capped there and reported (`GainDesign.capped`).
 """
 
 from __future__ import annotations

@@ -197,10 +197,12 @@ def test_simulated_page_reports_the_playback(simulated_report: ReportResult) -> 
         "heading change",
         "tracking error",
         "torque peak",
+        "torque ≥ 95 % of the limit",
         "foot slip",
         "falls",
     ):
         assert figure in text
+    assert walk.simulation.torque_saturation_share == () and "no joint in any sample" in text
     index = assert_page_resolves(simulated_report.index)
     assert "sim distance [m]" in index.text
 
