@@ -10,7 +10,12 @@ from gaitlab.checks.result import CheckResult, at_least
 
 
 def stability_checks(analysis: GaitAnalysis, required_margin_m: float) -> list[CheckResult]:
-    """`static_margin` (at least the required margin) and `zmp_margin` (at least 0)."""
+    """`static_margin` (at least the required margin) and `zmp_margin` (at least the robot's
+    `required_zmp_margin_m`: the ZMP excursion the plan leaves to the controller, 20 mm by default,
+    what default gains are designed against).
+
+    A plan whose ZMP merely stays inside the feet is not enough: TULip on 5 cm wide feet keeps 11 mm
+    and falls when only static gravity is fed forward (tests/integration/test_narrow_feet.py)."""
     static = analysis.static_margin
     return [
         at_least(
@@ -22,7 +27,7 @@ def stability_checks(analysis: GaitAnalysis, required_margin_m: float) -> list[C
             "CoM ground projection inside the support polygon",
             f"edge {static.edge_index[int(np.argmin(static.margin_m))]}",
         ),
-        zmp_margin_check(analysis, 0.0),
+        zmp_margin_check(analysis, analysis.robot.required_zmp_margin_m),
     ]
 
 

@@ -16,6 +16,7 @@ from gaitlab.cli import (
     episodes,
     expand,
     export,
+    gaits,
     optimize,
     play,
     report,
@@ -32,6 +33,7 @@ from runtime.errors import GaitlabRuntimeError
 
 COMMANDS = (
     robot,
+    gaits,
     expand,
     schema,
     check,
