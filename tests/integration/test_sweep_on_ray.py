@@ -1,5 +1,6 @@
 """A sweep on a real Ray instance (2 CPUs, started and stopped here): the same results as on the local
-pool, and no result lost when a Ray worker process is killed mid-sweep."""
+pool, and no result lost when a Ray worker process is killed mid-sweep; Monte Carlo trials on Ray
+give the outcomes they give on the local pool."""
 
 from __future__ import annotations
 
@@ -77,3 +78,21 @@ def test_a_killed_worker_loses_no_result(ray_instance: None, tmp_path: Path) -> 
     assert sorted(counts) == list(range(7)) and set(counts.values()) == {1}  # every variant exactly once
     assert [r["status"] for r in records] == ["pass"] * 7  # the killed worker's variant was run again
     assert killed[0] not in {int(r["worker"].split(":")[1]) for r in records}
+
+
+def test_monte_carlo_trials_on_ray_are_the_local_ones(ray_instance: None, tmp_path: Path) -> None:
+    """Four perturbed playbacks of step_forward (the minimal harness of the tests), a task each: the
+    same outcomes to the last bit (fell, displacement and heading errors) on Ray as on the local pool."""
+    from gaitlab.cli import main
+    from gaitlab.robustness import batches, draw_trials, perturbation_set, run_trials
+    from tests.gaitlab.sweeps import STEP_FORWARD
+    from tests.gaitlab.test_robustness import write_set
+
+    assert main(["export", str(STEP_FORWARD), "--out", str(tmp_path), "--no-progress"]) == 0
+    table = (tmp_path / "step_forward.table.npz").read_bytes()
+    perturbations = perturbation_set(str(write_set(tmp_path)))
+    trials = draw_trials(perturbations, 4, seed=5)
+    tasks = batches({"step_forward": ("tulip", table)}, perturbations, trials, chunk=1)
+    on_ray = run_trials(RayExecutor(), tasks)
+    assert on_ray == run_trials(LocalExecutor(2), tasks)
+    assert [r.trial for r in on_ray] == trials
