@@ -111,14 +111,16 @@ def variable_path(
             return path
     if len(path) == 2 and path[1] in choices:
         return path
-    known = kinds if path[1:2] == ("durations_s",) else fields
+    durations = path[1:2] == ("durations_s",)
+    known = kinds if durations else fields
     unknown = "" if path[-1] in known else f"no such variable{did_you_mean(path[-1], sorted(known))}; "
+    offered = (
+        ", ".join(f"durations_s.{k}" for k in sorted(kinds))
+        if durations
+        else ", ".join(sorted(choices)) + also
+    )
     raise InputError(
-        [
-            document.problem(
-                where, f"'{name}' cannot be {verb[0]} ({unknown}{verb[1]} {', '.join(sorted(choices))}{also})"
-            )
-        ]
+        [document.problem(where, f"'{name}' cannot be {verb[0]} ({unknown}{verb[1]} {offered})")]
     )
 
 

@@ -108,6 +108,10 @@ def _refused(tmp_path: Path, capsys: pytest.CaptureFixture[str], variables: str,
         ("  walk.step_lenght_m: {values: [0.1]}\n", "did you mean 'step_length_m'?"),
         ("  kick.reach_m: {values: [0.1]}\n", "variables are `walk.<variable>` paths"),
         (
+            "  walk.durations_s.singel_support: {values: [1.0]}\n",
+            "(no such variable (did you mean 'single_support'?); sweep durations_s.double_support, ",
+        ),
+        (
             "  walk.com_height_m: {random: {distribution: gauss, mean: 0.6, std: 0.01, count: 3, seed: 1}}\n",
             "variables.walk.com_height_m.random.distribution: Input should be 'uniform', 'loguniform' or 'normal'",
         ),
