@@ -7,8 +7,14 @@ import signal
 import subprocess
 import sys
 import time
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
+import pytest
+
+from gaitlab.executor import Executor
 from tests.paths import REPOSITORY
 
 STEP_FORWARD = REPOSITORY / "gaits" / "tulip" / "primitives" / "step_forward.yaml"
@@ -49,9 +55,42 @@ def killed_mid_sweep(spec: Path, out: Path, options: list[str], finished: int = 
     return {json.loads(line)["index"]: line for line in journal.read_text().splitlines()}
 
 
-def assert_resumed_without_redoing(out: Path, before: dict[int, str], variants: int) -> None:
-    """After `--resume`: every variant journaled once, the lines journaled `before` kept as they were."""
+@dataclass
+class Submitted:
+    """An executor that notes which variants it hands to `inner` (their indices)."""
+
+    inner: Executor
+    indices: list[int] = field(default_factory=list)
+
+    def map_unordered(
+        self, function: Callable[[Any], Any], tasks: Sequence[Any]
+    ) -> Iterator[tuple[int, Any]]:
+        self.indices.extend(task.index for task in tasks)
+        return self.inner.map_unordered(function, tasks)
+
+
+def resumed(spec: Path, out: Path, options: list[str], monkeypatch: pytest.MonkeyPatch) -> list[int]:
+    """`gaitlab sweep spec --out out --resume *options` in this process: the variants it ran."""
+    import gaitlab.cli.sweep as command
+    from gaitlab.cli import main
+
+    made = command.executor_from
+    executors: list[Submitted] = []
+
+    def noting(*args: Any) -> Submitted:
+        executors.append(Submitted(made(*args)))
+        return executors[-1]
+
+    monkeypatch.setattr(command, "executor_from", noting)
+    assert main(["sweep", str(spec), "--out", str(out), "--resume", *options]) == 0
+    return [index for executor in executors for index in executor.indices]
+
+
+def assert_resumed_without_redoing(out: Path, before: dict[int, str], variants: int, ran: list[int]) -> None:
+    """After `--resume`, which ran the variants `ran`: only those not journaled `before` were run, every
+    variant is journaled once, and the lines journaled before are kept as they were."""
+    assert sorted(ran) == sorted(set(range(variants)) - set(before))  # nothing done before was redone
     after = (out / "journal.jsonl").read_text().splitlines()
     assert sorted(json.loads(line)["index"] for line in after) == list(range(variants))  # every variant once
-    assert after[: len(before)] == list(before.values())  # the finished ones kept, not redone
+    assert after[: len(before)] == list(before.values())  # the finished ones kept as they were
     assert (out / "results.csv").is_file()

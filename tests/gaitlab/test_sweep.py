@@ -25,6 +25,7 @@ from tests.gaitlab.sweeps import (
     STEP_FORWARD,
     assert_resumed_without_redoing,
     killed_mid_sweep,
+    resumed,
     write_spec,
 )
 
@@ -84,13 +85,14 @@ def test_a_torn_last_line_is_cut_and_a_record_is_written_once(tmp_path: Path) ->
     assert [json.loads(line)["index"] for line in path.read_text().splitlines()] == [0, 1]
 
 
-def test_resume_after_killing_the_driver_redoes_nothing(tmp_path: Path) -> None:
+def test_resume_after_killing_the_driver_redoes_nothing(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     spec, out = write_spec(tmp_path, LIFTS), tmp_path / "out"
     before = killed_mid_sweep(spec, out, ["--jobs", "1"])
     assert 2 <= len(before) < 7, f"the driver was killed after {len(before)} of 7 variants"
     assert not (out / "results.csv").exists()
-    assert main(["sweep", str(spec), "--out", str(out), "--resume"]) == 0
-    assert_resumed_without_redoing(out, before, 7)
+    assert_resumed_without_redoing(out, before, 7, resumed(spec, out, [], monkeypatch))
 
 
 def _refused(tmp_path: Path, capsys: pytest.CaptureFixture[str], variables: str, extra: str = "") -> str:

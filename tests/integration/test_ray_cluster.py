@@ -11,7 +11,14 @@ from pathlib import Path
 import pytest
 
 from gaitlab.cli import main
-from tests.gaitlab.sweeps import GRID, LIFTS, assert_resumed_without_redoing, killed_mid_sweep, write_spec
+from tests.gaitlab.sweeps import (
+    GRID,
+    LIFTS,
+    assert_resumed_without_redoing,
+    killed_mid_sweep,
+    resumed,
+    write_spec,
+)
 from tests.gaitlab.tasks import Job, node
 
 
@@ -58,7 +65,9 @@ def test_a_sweep_on_the_cluster_gives_the_local_results(cluster: str, tmp_path: 
     ).read_bytes()
 
 
-def test_resume_on_the_cluster_after_killing_the_driver_redoes_nothing(cluster: str, tmp_path: Path) -> None:
+def test_resume_on_the_cluster_after_killing_the_driver_redoes_nothing(
+    cluster: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     import ray
 
     spec, out = write_spec(tmp_path, LIFTS), tmp_path / "out"
@@ -66,8 +75,7 @@ def test_resume_on_the_cluster_after_killing_the_driver_redoes_nothing(cluster: 
     before = killed_mid_sweep(spec, out, on_cluster)
     assert 2 <= len(before) < 7, f"the driver was killed after {len(before)} of 7 variants"
     try:
-        code = main(["sweep", str(spec), "--out", str(out), "--resume", *on_cluster])
+        ran = resumed(spec, out, on_cluster, monkeypatch)
     finally:
         ray.shutdown()
-    assert code == 0
-    assert_resumed_without_redoing(out, before, 7)
+    assert_resumed_without_redoing(out, before, 7, ran)
