@@ -16,7 +16,11 @@ from typing import Annotated
 from pydantic import Field, StrictInt
 
 from runtime.config import NonNegativeReal, PositiveReal, Real, StrictModel, Vector2
+from runtime.robot.default_gains import ZMP_EXCURSION_M
 from runtime.robot.side import Side
+
+LIMIT_AGREEMENT = 0.02
+"""Largest relative difference allowed between URDF effort/velocity and the derived limits."""
 
 
 class Motor(StrictModel):
@@ -110,6 +114,10 @@ class RobotDescription(StrictModel):
     )
     required_static_margin_m: NonNegativeReal = Field(
         default=0.01, description="Default static stability margin a gait must keep [m]."
+    )
+    required_zmp_margin_m: NonNegativeReal = Field(
+        default=ZMP_EXCURSION_M,
+        description="ZMP margin a static gait's plan must keep [m] (version 2's field of the same name).",
     )
     ground_friction_coefficient: PositiveReal = Field(
         default=0.6,

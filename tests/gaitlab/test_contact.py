@@ -14,7 +14,7 @@ from gaitlab.checks.registry import run_checks
 from gaitlab.export import build_table
 from gaitlab.phases.load import load_gait
 from runtime.robot.model import Robot
-from runtime.robot.side import Side
+from runtime.robot.side import SIDES, Side
 from runtime.table import JointTable
 from tests.gaitlab.test_dynamic_gaits import pinocchio_with_wrench
 from tests.gaitlab.test_retime import PinocchioTorque
@@ -101,11 +101,11 @@ def test_each_centre_of_pressure_lies_under_its_sole_and_they_average_to_the_zmp
     _, table = step
     arrays = table.arrays
     weighted = np.zeros((len(table), 2))
-    for side in ("left", "right"):
+    for side in SIDES:
         force, cop = arrays[f"force_{side}_in_world_N"], arrays[f"cop_{side}_in_world_m"]
         pose = arrays[f"transform_{side}_sole_to_world"]
         in_sole = np.einsum("nji,nj->ni", pose[:, :3, :3], cop - pose[:, :3, 3])
-        corners = np.array(getattr(tulip.description.feet, side).contact_corners_in_sole_m)
+        corners = tulip.contact_corners_in_sole_m(side)
         loaded = force[:, 2] > 1.0
         assert np.all(np.abs(in_sole[loaded, 2]) < 1e-9) and np.all(np.abs(cop[:, 2]) < 1e-9)
         assert np.all(in_sole[loaded, 0] <= corners[:, 0].max() + 1e-9)

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from gaitlab.present.rerun.robot import ROBOT_PREFIX, WORLD_FRAME
-from runtime.robot.model import Robot, leg_joint_names
+from runtime.robot.model import Robot
 from runtime.robot.side import Side
 
 if TYPE_CHECKING:
@@ -84,14 +84,14 @@ def constant_lines(
 
 def joint_groups(robot: Robot) -> list[tuple[str, list[str]]]:
     """The robot's joints by group: each leg hip to ankle, then the others (head, arms)."""
-    legs = [(f"{side} leg", list(leg_joint_names(side))) for side in (Side.LEFT, Side.RIGHT)]
+    legs = [(f"{side} leg", list(robot.leg_joints(side))) for side in (Side.LEFT, Side.RIGHT)]
     in_legs = {name for _, names in legs for name in names}
     others = [name for name in robot.joint_names if name not in in_legs]
     return [*legs, *([("head and arms", others)] if others else [])]
 
 
 def joint_title(name: str) -> str:
-    """`left_hip_yaw` → `left hip yaw`."""
+    """A joint's name for a plot title: `left_hip_yaw` → `left hip yaw`."""
     return name.replace("_", " ")
 
 
