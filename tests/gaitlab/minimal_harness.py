@@ -33,7 +33,7 @@ class TorsoMass:
         self, robot: Robot, tables: list[JointTable], parameters: Mapping[str, float], seed: int
     ) -> PlaybackResult:
         sim = _own_sim(robot)
-        sim.model.body_mass[sim.model.body(robot.description.base_link).id] *= parameters["scale"]
+        sim.model.body_mass[sim.model.body(robot.base_link).id] *= parameters["scale"]
         return play_on(robot, sim, tables, None, ground_truth=sim.ground_truth)
 
 
