@@ -25,6 +25,7 @@ from tests.gaitlab.sweeps import (
     STEP_FORWARD,
     assert_resumed_without_redoing,
     killed_mid_sweep,
+    resumed,
     write_spec,
 )
 
@@ -84,13 +85,14 @@ def test_a_torn_last_line_is_cut_and_a_record_is_written_once(tmp_path: Path) ->
     assert [json.loads(line)["index"] for line in path.read_text().splitlines()] == [0, 1]
 
 
-def test_resume_after_killing_the_driver_redoes_nothing(tmp_path: Path) -> None:
+def test_resume_after_killing_the_driver_redoes_nothing(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     spec, out = write_spec(tmp_path, LIFTS), tmp_path / "out"
     before = killed_mid_sweep(spec, out, ["--jobs", "1"])
     assert 2 <= len(before) < 7, f"the driver was killed after {len(before)} of 7 variants"
     assert not (out / "results.csv").exists()
-    assert main(["sweep", str(spec), "--out", str(out), "--resume"]) == 0
-    assert_resumed_without_redoing(out, before, 7)
+    assert_resumed_without_redoing(out, before, 7, resumed(spec, out, [], monkeypatch))
 
 
 def _refused(tmp_path: Path, capsys: pytest.CaptureFixture[str], variables: str, extra: str = "") -> str:
@@ -107,6 +109,10 @@ def _refused(tmp_path: Path, capsys: pytest.CaptureFixture[str], variables: str,
         ("  walk.step_lenght_m: {values: [0.1]}\n", "sweep.yaml:4:3: variables.walk.step_lenght_m: "),
         ("  walk.step_lenght_m: {values: [0.1]}\n", "did you mean 'step_length_m'?"),
         ("  kick.reach_m: {values: [0.1]}\n", "variables are `walk.<variable>` paths"),
+        (
+            "  walk.durations_s.singel_support: {values: [1.0]}\n",
+            "(no such variable (did you mean 'single_support'?); sweep durations_s.double_support, ",
+        ),
         (
             "  walk.com_height_m: {random: {distribution: gauss, mean: 0.6, std: 0.01, count: 3, seed: 1}}\n",
             "variables.walk.com_height_m.random.distribution: Input should be 'uniform', 'loguniform' or 'normal'",
