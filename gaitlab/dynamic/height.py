@@ -19,17 +19,17 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from gaitlab.phases.gait import Gait
-from gaitlab.phases.trajectory import phase_start_times_s
+from gaitlab.phases.trajectory import phase_rows, phase_start_times_s
 from runtime.maths.profile import cosine_profile
 
 
 def _phase_heights(gait: Gait, time_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """CoM height [m], rate, acceleration along eq. (2) of the phases (the stance sole is on the ground)."""
+    """CoM height [m], rate, acceleration along eq. (2) of the phases (the stance sole is on the ground)
+    at increasing times `time_s`."""
     starts = phase_start_times_s(gait)
-    index = np.clip(np.searchsorted(starts, time_s, side="right") - 1, 0, len(gait.phases) - 1)
+    _, phase_samples = phase_rows(gait, time_s)
     height, rate, acceleration = (np.empty(len(time_s)) for _ in range(3))
-    for i, phase in enumerate(gait.phases):
-        rows = index == i
+    for i, (phase, rows) in enumerate(zip(gait.phases, phase_samples, strict=True)):
         tau = np.clip((time_s[rows] - starts[i]) / phase.duration_s, 0.0, 1.0)
         delta = phase.end.vector[2] - phase.start.vector[2]
         s, ds = cosine_profile(tau)

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sparse
-from scipy.linalg import solve_banded
+from scipy.linalg.lapack import dgbtrf, dgbtrs
 from scipy.sparse.linalg import MatrixRankWarning, splu
 
 from gaitlab.errors import GaitlabError
@@ -137,74 +137,98 @@ BAND = 7
 
 
 @dataclass(frozen=True)
-class _AxisSystem:
-    """The KKT system of one axis without inequalities, as triplets in the banded order."""
+class KktSystem:
+    """The KKT matrix of the QP without inequalities (the same for both axes) as triplets in the banded
+    order, and its banded LU factors (LAPACK gbtrf). It depends on the grid, the heights and the
+    weights only: a `corrected` problem (other reference and offsets) reuses it."""
 
     rows: np.ndarray
     cols: np.ndarray
     values: np.ndarray
-    rhs: np.ndarray
+    lu: np.ndarray
+    pivots: np.ndarray
 
     @property
     def size(self) -> int:
-        return len(self.rhs)
+        return self.lu.shape[1]
 
-    def solve_banded(self) -> np.ndarray:
-        flat = (BAND + self.rows - self.cols) * self.size + self.cols
-        bands = np.bincount(flat, self.values, (2 * BAND + 1) * self.size).reshape(2 * BAND + 1, self.size)
-        return solve_banded((BAND, BAND), bands, self.rhs, check_finite=False)
+    @classmethod
+    def of(cls, problem: ComProblem) -> KktSystem:
+        """Stationarity, dynamics and boundary rows (see `BLOCK`), factored."""
+        n = problem.knots - 1
+        dt = np.diff(problem.time_s)
+        trapezoid = np.r_[dt, 0.0] / 2 + np.r_[0.0, dt] / 2
+        eta = problem.eta_s2
+        weight = problem.weight * trapezoid
+        a, b = transition(dt)
+        lam = BLOCK * np.arange(n + 1)  # multipliers of the constraint defining x_k
+        x = lam + 3
+        u = x[:-1] + 3
+        end = BLOCK * n + 6  # multipliers of x_N = end
+        rows: list[np.ndarray] = []
+        cols: list[np.ndarray] = []
+        values: list[np.ndarray] = []
+
+        def add(r: np.ndarray | int, c: np.ndarray | int, v: np.ndarray | float) -> None:
+            r, c = np.broadcast_arrays(np.asarray(r), np.asarray(c))
+            rows.append(r.ravel())
+            cols.append(c.ravel())
+            values.append(np.broadcast_to(np.asarray(v, dtype=float), r.shape).ravel())
+
+        # Hessian of ½ w Δ̄ (c − η c̈ − r)² on (c, c̈), and of ½ ρ Δ u².
+        for i, a_i in ((0, 1.0), (2, -eta)):
+            for j, a_j in ((0, 1.0), (2, -eta)):
+                add(x + i, x + j, weight * a_i * a_j)
+        add(u, u, problem.jerk_weight * dt)
+        # x_0 = start: rows lam[0] + i, with its multipliers in the x_0 stationarity rows.
+        for i in range(3):
+            add(lam[0] + i, x[0] + i, 1.0)
+            add(x[0] + i, lam[0] + i, 1.0)
+            add(end + i, x[-1] + i, 1.0)
+            add(x[-1] + i, end + i, 1.0)
+        # Dynamics A x_k + B u_k − x_{k+1} = 0 in rows lam[k + 1] + i, and their transposes.
+        defining = lam[1:]
+        for i in range(3):
+            for j in range(3):
+                add(defining + i, x[:-1] + j, a[:, i, j])
+                add(x[:-1] + j, defining + i, a[:, i, j])
+            add(defining + i, u, b[:, i])
+            add(u, defining + i, b[:, i])
+            add(defining + i, x[1:] + i, -1.0)
+            add(x[1:] + i, defining + i, -1.0)
+        r, c, v = np.concatenate(rows), np.concatenate(cols), np.concatenate(values)
+        size = BLOCK * n + 9
+        # gbtrf's storage: BAND extra rows on top for the fill-in of the pivoting
+        flat = (2 * BAND + r - c) * size + c
+        bands = np.bincount(flat, v, (3 * BAND + 1) * size).reshape(3 * BAND + 1, size)
+        lu, pivots, info = dgbtrf(bands, BAND, BAND, overwrite_ab=True)
+        if info != 0:
+            raise PlanningError("the pendulum's KKT system is singular (a zero-length interval?)")
+        return cls(r, c, v, lu, pivots)
+
+    def solve(self, rhs: np.ndarray) -> np.ndarray:
+        """The solutions (size, k) of the factored system for right-hand sides (size, k)."""
+        solution, info = dgbtrs(self.lu, BAND, BAND, rhs, self.pivots)
+        if info != 0:
+            raise ValueError(f"dgbtrs: illegal argument {-info}")
+        return solution
 
 
-def _axis_system(problem: ComProblem, axis: int) -> _AxisSystem:
-    """Stationarity, dynamics and boundary rows of axis `axis` (see `BLOCK`)."""
+def _rhs(problem: ComProblem) -> np.ndarray:
+    """(size, 2) right-hand sides of both axes' KKT systems (see `BLOCK`)."""
     n = problem.knots - 1
     dt = np.diff(problem.time_s)
     trapezoid = np.r_[dt, 0.0] / 2 + np.r_[0.0, dt] / 2
-    eta = problem.eta_s2
     weight = problem.weight * trapezoid
-    a, b = transition(dt)
-    knot = np.arange(n + 1)
-    lam = BLOCK * knot  # multipliers of the constraint defining x_k
-    x = lam + 3
-    u = x[:-1] + 3
-    end = BLOCK * n + 6  # multipliers of x_N = end
-    rows: list[np.ndarray] = []
-    cols: list[np.ndarray] = []
-    values: list[np.ndarray] = []
-
-    def add(r: np.ndarray | int, c: np.ndarray | int, v: np.ndarray | float) -> None:
-        r, c = np.broadcast_arrays(np.asarray(r), np.asarray(c))
-        rows.append(r.ravel())
-        cols.append(c.ravel())
-        values.append(np.broadcast_to(np.asarray(v, dtype=float), r.shape).ravel())
-
-    # Hessian of ½ w Δ̄ (c − η c̈ − r)² on (c, c̈), and of ½ ρ Δ u².
-    for i, a_i in ((0, 1.0), (2, -eta)):
-        for j, a_j in ((0, 1.0), (2, -eta)):
-            add(x + i, x + j, weight * a_i * a_j)
-    add(u, u, problem.jerk_weight * dt)
-    rhs = np.zeros(BLOCK * n + 9)
-    rhs[x] = weight * problem.reference_xy_m[:, axis]
-    rhs[x + 2] = -weight * eta * problem.reference_xy_m[:, axis]
-    # x_0 = start: rows lam[0] + i, with its multipliers in the x_0 stationarity rows.
-    for i in range(3):
-        add(lam[0] + i, x[0] + i, 1.0)
-        add(x[0] + i, lam[0] + i, 1.0)
-        add(end + i, x[-1] + i, 1.0)
-        add(x[-1] + i, end + i, 1.0)
-    rhs[lam[0] : lam[0] + 3] = problem.start[axis]
-    rhs[end : end + 3] = problem.end[axis]
-    # Dynamics A x_k + B u_k − x_{k+1} = 0 in rows lam[k + 1] + i, and their transposes.
-    defining = lam[1:]
-    for i in range(3):
-        for j in range(3):
-            add(defining + i, x[:-1] + j, a[:, i, j])
-            add(x[:-1] + j, defining + i, a[:, i, j])
-        add(defining + i, u, b[:, i])
-        add(u, defining + i, b[:, i])
-        add(defining + i, x[1:] + i, -1.0)
-        add(x[1:] + i, defining + i, -1.0)
-    return _AxisSystem(np.concatenate(rows), np.concatenate(cols), np.concatenate(values), rhs)
+    x = BLOCK * np.arange(n + 1) + 3
+    end = BLOCK * n + 6
+    rhs = np.zeros((BLOCK * n + 9, 2))
+    for axis in range(2):
+        rhs[x, axis] = weight * problem.reference_xy_m[:, axis]
+        rhs[x + 2, axis] = -weight * problem.eta_s2 * problem.reference_xy_m[:, axis]
+        rhs[0:3, axis] = problem.start[axis]
+        rhs[end : end + 3, axis] = problem.end[axis]
+    return rhs
 
 
 def _states(solution: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
@@ -235,15 +259,15 @@ class _Inequalities:
 
 
 def _solve_coupled(
-    problem: ComProblem, systems: list[_AxisSystem], inequalities: _Inequalities, active: np.ndarray
+    problem: ComProblem, system: KktSystem, inequalities: _Inequalities, active: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """(states (N + 1, 2, 3) and jerks (N, 2), multipliers of the active rows) with the `active`
     inequality rows held as equalities (both axes in one sparse system, SuperLU)."""
     n = problem.knots - 1
-    size = systems[0].size
-    rows = [systems[0].rows, systems[1].rows + size]
-    cols = [systems[0].cols, systems[1].cols + size]
-    values = [systems[0].values, systems[1].values]
+    size = system.size
+    rows = [system.rows, system.rows + size]
+    cols = [system.cols, system.cols + size]
+    values = [system.values, system.values]
     chosen = np.flatnonzero(active)
     row = 2 * size + np.arange(len(chosen))
     x = BLOCK * inequalities.knot[chosen] + 3
@@ -258,7 +282,8 @@ def _solve_coupled(
     kkt = sparse.csc_matrix(
         (np.concatenate(values), (np.concatenate(rows), np.concatenate(cols))), (total, total)
     )
-    rhs = np.r_[systems[0].rhs, systems[1].rhs, inequalities.offset_m[chosen]]
+    both = _rhs(problem)
+    rhs = np.r_[both[:, 0], both[:, 1], inequalities.offset_m[chosen]]
     with warnings.catch_warnings():
         warnings.simplefilter("error", MatrixRankWarning)
         try:
@@ -271,11 +296,13 @@ def _solve_coupled(
     return np.concatenate([state.reshape(-1), jerk.reshape(-1)]), solution[2 * size :]
 
 
-def plan_com(problem: ComProblem) -> ComPlan:
-    """Solve the QP of the module docstring; raises `PlanningError` if no path meets every edge."""
+def plan_com(problem: ComProblem, system: KktSystem | None = None) -> ComPlan:
+    """Solve the QP of the module docstring; raises `PlanningError` if no path meets every edge.
+    `system`: `KktSystem.of(problem)` (or of a problem it was `corrected` from), when known."""
     n = problem.knots - 1
-    systems = [_axis_system(problem, axis) for axis in range(2)]
-    per_axis = [_states(system.solve_banded(), n) for system in systems]
+    system = KktSystem.of(problem) if system is None else system
+    solution = system.solve(_rhs(problem))
+    per_axis = [_states(solution[:, axis], n) for axis in range(2)]
     state = np.stack([per_axis[0][0], per_axis[1][0]], axis=1)
     jerk = np.column_stack([per_axis[0][1], per_axis[1][1]])
     inequalities = _Inequalities.of(problem)
@@ -298,7 +325,7 @@ def plan_com(problem: ComProblem) -> ComPlan:
             _, first = np.unique(inequalities.knot[order], return_index=True)
             active[order[first]] = True
         try:
-            flat, multipliers = _solve_coupled(problem, systems, inequalities, active)
+            flat, multipliers = _solve_coupled(problem, system, inequalities, active)
         except PlanningError:
             raise PlanningError(failure, culprit) from None
         state = flat[: (n + 1) * 6].reshape(n + 1, 2, 3)

@@ -12,7 +12,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from gaitlab.dynamic.lipm import PlanningError, plan_com
+from gaitlab.dynamic.lipm import KktSystem, PlanningError, plan_com
 from gaitlab.dynamic.plan import Grid, PlannedMotion, PlanSettings, com_problem
 from gaitlab.phases.gait import Gait
 from gaitlab.phases.schema import DynamicSettings
@@ -77,7 +77,8 @@ def plan_gait(gait: Gait, robot: Robot, document: YamlDocument) -> Gait:
             ]
         )
     try:
-        plan = plan_com(problem)
+        system = KktSystem.of(problem)
+        plan = plan_com(problem, system)
     except PlanningError as error:
         knot = max(error.knot, 0)
         raise InputError(
@@ -91,4 +92,5 @@ def plan_gait(gait: Gait, robot: Robot, document: YamlDocument) -> Gait:
                 )
             ]
         ) from None
-    return replace(gait, motion=PlannedMotion(plan, problem, grid, settings, np.zeros((problem.knots, 2))))
+    motion = PlannedMotion(plan, problem, grid, settings, np.zeros((problem.knots, 2)), system)
+    return replace(gait, motion=motion)

@@ -25,10 +25,10 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from gaitlab.dynamic.height import com_height
-from gaitlab.dynamic.lipm import ComPlan, ComProblem, plan_com
+from gaitlab.dynamic.lipm import ComPlan, ComProblem, KktSystem, plan_com
 from gaitlab.model.stability import SupportPolygon, phase_polygons
 from gaitlab.phases.gait import Gait
-from gaitlab.phases.posture import SWING, SWING_RPY
+from gaitlab.phases.posture import SWING, SWING_POSE, SWING_RPY
 from gaitlab.phases.schema import PhaseKind
 from gaitlab.phases.trajectory import (
     Trajectory,
@@ -252,13 +252,12 @@ def swing_coefficients(gait: Gait) -> list[np.ndarray]:
     """The `swing_polynomial` of every swing run (`swing_runs`), in the swing's normalised time."""
     starts = phase_start_times_s(gait)
     ends = starts + [p.duration_s for p in gait.phases]
-    swing = np.r_[np.arange(SWING.start, SWING.stop), np.arange(SWING_RPY.start, SWING_RPY.stop)]
     out = []
     for first, last in swing_runs(gait):
         t0, t1 = starts[first], ends[last]
         points = np.vstack(
-            [gait.phases[first].start.vector[swing]]
-            + [gait.phases[i].end.vector[swing] for i in range(first, last + 1)]
+            [gait.phases[first].start.vector[SWING_POSE]]
+            + [gait.phases[i].end.vector[SWING_POSE] for i in range(first, last + 1)]
         )
         out.append(swing_polynomial((ends[first:last] - t0) / (t1 - t0), points))
     return out
@@ -277,14 +276,13 @@ def swing_trajectory(
     )
     starts = phase_start_times_s(gait)
     ends = starts + [p.duration_s for p in gait.phases]
-    swing = np.r_[np.arange(SWING.start, SWING.stop), np.arange(SWING_RPY.start, SWING_RPY.stop)]
     runs = swing_runs(gait)
     for (first, last), polynomial in zip(runs, coefficients or swing_coefficients(gait), strict=True):
         t0, t1 = starts[first], ends[last]
         rows = np.flatnonzero((base.phase_index >= first) & (base.phase_index <= last))
         value, slope = _evaluate(polynomial, (base.time_s[rows] - t0) / (t1 - t0))
-        task[np.ix_(rows, swing)] = value
-        rate[np.ix_(rows, swing)] = slope / (t1 - t0)
+        task[np.ix_(rows, SWING_POSE)] = value
+        rate[np.ix_(rows, SWING_POSE)] = slope / (t1 - t0)
     return _with_task(base, task, rate)
 
 
@@ -330,6 +328,8 @@ class PlannedMotion:
     grid: Grid
     settings: PlanSettings
     correction_xy_m: np.ndarray
+    system: KktSystem | None = field(default=None, compare=False, repr=False)
+    """The factored KKT system of `problem` (`KktSystem.of`), which every replanning reuses."""
     swings: dict[float, Trajectory] = field(default_factory=dict, compare=False, repr=False)
     polynomials: list[np.ndarray] = field(default_factory=list, compare=False, repr=False)
     """The swing polynomials (`swing_coefficients`), computed once for every rate."""
@@ -343,7 +343,7 @@ class PlannedMotion:
 
     def replanned(self, correction_xy_m: np.ndarray) -> PlannedMotion:
         """The motion planned again with the model's ZMP off by `correction_xy_m` at the knots."""
-        plan = plan_com(corrected(self.problem, correction_xy_m))
+        plan = plan_com(corrected(self.problem, correction_xy_m), self.system)
         return replace(self, plan=plan, correction_xy_m=correction_xy_m)
 
     def model_zmp_xy_m(self, time_s: np.ndarray) -> np.ndarray:

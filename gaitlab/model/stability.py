@@ -18,7 +18,9 @@ import numpy as np
 from gaitlab.model.compiled import CompiledBatch
 from gaitlab.model.support_polygon import convex_hull, edge_halfplanes
 from gaitlab.phases.gait import Gait
+from gaitlab.phases.posture import SWING_POSE
 from runtime.robot.model import Robot
+from runtime.robot.side import Side
 
 MAX_EDGES = 8
 """Half-planes per polygon; shorter lists repeat their last edge (which changes no minimum)."""
@@ -71,16 +73,23 @@ class SupportPolygon:
 
 
 def phase_polygons(gait: Gait, robot: Robot) -> list[SupportPolygon]:
-    """The support polygon of each phase, in that phase's stance sole frame."""
+    """The support polygon of each phase, in that phase's stance sole frame. Phases with the same
+    support (the single-support phases on one foot, the double supports of a regular walk) share
+    one polygon, built once."""
+    corners = {side: robot.contact_corners_in_sole_m(side) for side in Side}
+    built: dict[tuple[Side, bytes | None], SupportPolygon] = {}
     polygons = []
     for phase in gait.phases:
-        stance = robot.contact_corners_in_sole_m(phase.stance)[:, :2]
-        points = stance
-        if phase.kind.both_feet_down:
-            swing = phase.start.transform_swing_to_stance()
-            corners = robot.contact_corners_in_sole_m(phase.stance.other)
-            points = np.vstack([stance, (corners @ swing[:3, :3].T + swing[:3, 3])[:, :2]])
-        polygons.append(SupportPolygon.of_points(points))
+        other = phase.start.vector[SWING_POSE].tobytes() if phase.kind.both_feet_down else None
+        key = (phase.stance, other)
+        if key not in built:
+            points = corners[phase.stance][:, :2]
+            if other is not None:
+                swing = phase.start.transform_swing_to_stance()
+                placed = corners[phase.stance.other] @ swing[:3, :3].T + swing[:3, 3]
+                points = np.vstack([points, placed[:, :2]])
+            built[key] = SupportPolygon.of_points(points)
+        polygons.append(built[key])
     return polygons
 
 

@@ -16,6 +16,8 @@ from runtime.robot.side import Side
 
 COM, SWING, TORSO_RPY, SWING_RPY = slice(0, 3), slice(3, 6), slice(6, 9), slice(9, 12)
 """Slices of the task vector."""
+SWING_POSE = np.r_[np.arange(SWING.start, SWING.stop), np.arange(SWING_RPY.start, SWING_RPY.stop)]
+"""Indices of the swing sole's pose (position, then RPY) in the task vector."""
 
 
 @dataclass(frozen=True)

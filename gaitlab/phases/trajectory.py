@@ -60,6 +60,14 @@ def phase_start_times_s(gait: Gait) -> np.ndarray:
     return np.concatenate([[0.0], np.cumsum([phase.duration_s for phase in gait.phases])[:-1]])
 
 
+def phase_rows(gait: Gait, time_s: np.ndarray) -> tuple[np.ndarray, list[slice]]:
+    """The phase index of every sample time (increasing) [s], and the slice of samples of each phase."""
+    starts = phase_start_times_s(gait)
+    index = np.clip(np.searchsorted(starts, time_s, side="right") - 1, 0, len(gait.phases) - 1)
+    bounds = np.searchsorted(index, np.arange(len(gait.phases) + 1))
+    return index, [slice(int(a), int(b)) for a, b in itertools.pairwise(bounds)]
+
+
 def stance_poses_in_world(phases: tuple[Phase, ...]) -> list[np.ndarray]:
     """World pose (4×4) of each phase's stance sole; the world is the middle between the soles at the start."""
     first = phases[0]
@@ -85,19 +93,18 @@ def sample_phases(gait: Gait, rate_hz: float = DEFAULT_RATE_HZ) -> Trajectory:
     starts = phase_start_times_s(gait)
     count = int(np.floor(gait.duration_s * rate_hz + 1e-9)) + 1
     time = np.arange(count) / rate_hz
-    index = np.clip(np.searchsorted(starts, time, side="right") - 1, 0, len(gait.phases) - 1)
+    index, phase_samples = phase_rows(gait, time)
     task = np.empty((count, 12))
     rate = np.empty((count, 12))
     stance_poses = stance_poses_in_world(gait.phases)
     stance_to_world = np.empty((count, 4, 4))
-    for i, phase in enumerate(gait.phases):
-        mask = index == i
-        tau = np.clip((time[mask] - starts[i]) / phase.duration_s, 0.0, 1.0)
+    for i, (phase, rows) in enumerate(zip(gait.phases, phase_samples, strict=True)):
+        tau = np.clip((time[rows] - starts[i]) / phase.duration_s, 0.0, 1.0)
         s, ds = cosine_profile(tau)
         delta = phase.end.vector - phase.start.vector
-        task[mask] = phase.start.vector + s[:, None] * delta
-        rate[mask] = ds[:, None] * delta / phase.duration_s
-        stance_to_world[mask] = stance_poses[i]
+        task[rows] = phase.start.vector + s[:, None] * delta
+        rate[rows] = ds[:, None] * delta / phase.duration_s
+        stance_to_world[rows] = stance_poses[i]
     swing_to_stance = np.zeros((count, 4, 4))
     swing_to_stance[:, :3, :3] = rpy_to_matrix(task[:, SWING_RPY])
     swing_to_stance[:, :3, 3] = task[:, SWING]
