@@ -7,7 +7,7 @@ import numpy as np
 
 from gaitlab.analysis import GaitAnalysis
 from gaitlab.checks.result import CheckResult, at_least
-from gaitlab.model.support_polygon import separating_gap_m
+from gaitlab.model.support_polygon import smallest_separating_gaps_m
 from gaitlab.phases.trajectory import Trajectory
 from runtime.robot.side import SIDES
 
@@ -30,12 +30,12 @@ def swing_windows(trajectory: Trajectory, window: float) -> np.ndarray:
 
 def _feet_gap_m(analysis: GaitAnalysis, rows: np.ndarray) -> np.ndarray:
     """Separating-axis gap between the two feet's contact rectangles in the ground plane at sample
-    indices `rows` [m] (< 0: overlap)."""
+    indices `rows` where it may be the smallest, +inf elsewhere [m] (< 0: overlap)."""
     phases = analysis.gait.phases
     stance = np.stack([analysis.robot.contact_corners_in_sole_m(p.stance)[:, :2] for p in phases])[
         analysis.trajectory.phase_index[rows]
     ]
-    return separating_gap_m(stance, analysis.corners_swing_in_stance_m[rows, :, :2])
+    return smallest_separating_gaps_m(stance, analysis.corners_swing_in_stance_m[rows, :, :2])
 
 
 def feet_checks(analysis: GaitAnalysis, required_margin_m: float) -> list[CheckResult]:

@@ -79,6 +79,40 @@ def separating_gap_m(a_xy_m: np.ndarray, b_xy_m: np.ndarray) -> np.ndarray:
     positive when they are apart (a lower bound of their distance), negative when they overlap."""
     following = [np.r_[1 : polygon.shape[1], 0] for polygon in (a_xy_m, b_xy_m)]
     edges = np.concatenate([a_xy_m[:, following[0]] - a_xy_m, b_xy_m[:, following[1]] - b_xy_m], axis=1)
+    return _separation_along_edges(a_xy_m, b_xy_m, edges)
+
+
+PRUNING_SLACK_M = 1e-9
+"""Rounding allowance of `smallest_separating_gaps_m`'s bound [m]."""
+
+
+def smallest_separating_gaps_m(a_xy_m: np.ndarray, b_xy_m: np.ndarray) -> np.ndarray:
+    """`separating_gap_m` of the rows where it may be the smallest, +inf elsewhere: the same minimum at
+    the same first row (NaN included), for a fraction of the work when few rows come close.
+
+    The gap is the largest separation over every edge normal, so the separation along a's first two
+    edge normals alone bounds it from below; rows whose bound exceeds (by `PRUNING_SLACK_M`) the gap
+    of the row with the least bound cannot hold the minimum and are left out, unless a corner is not
+    finite or an edge has no length (their gap is NaN)."""
+    gap = np.full(len(a_xy_m), np.inf)
+    if len(gap) == 0:
+        return gap
+    bound = _separation_along_edges(a_xy_m, b_xy_m, a_xy_m[:, 1:3] - a_xy_m[:, 0:2])
+    first = int(np.argmin(np.where(np.isnan(bound), -np.inf, bound)))
+    best = separating_gap_m(a_xy_m[first : first + 1], b_xy_m[first : first + 1])[0]
+    degenerate = np.zeros(len(gap), dtype=bool)
+    for polygon in (a_xy_m, b_xy_m):
+        edges = np.roll(polygon, -1, axis=1) - polygon
+        degenerate |= ~np.isfinite(polygon).all(axis=(1, 2)) | (
+            np.hypot(edges[..., 0], edges[..., 1]) == 0
+        ).any(1)
+    rows = np.flatnonzero(~(bound > best + PRUNING_SLACK_M) | degenerate)
+    gap[rows] = separating_gap_m(a_xy_m[rows], b_xy_m[rows])
+    return gap
+
+
+def _separation_along_edges(a_xy_m: np.ndarray, b_xy_m: np.ndarray, edges: np.ndarray) -> np.ndarray:
+    """Largest separation of polygons a and b (n, k, 2) along the normals of `edges` (n, e, 2) [m]."""
     length = np.hypot(edges[..., 0], edges[..., 1])
     normal_x, normal_y = (-edges[..., 1] / length)[..., None], (edges[..., 0] / length)[..., None]
     # projections of every corner on every edge normal (n, axes, corners); broadcasting beats einsum

@@ -96,3 +96,34 @@ def test_separating_gap_of_rectangles() -> None:
     for shift in rng.uniform(-0.35, 0.35, (50, 2)):
         gap = float(separating_gap_m(square[None], (square + shift)[None])[0])
         assert gap == pytest.approx(max(abs(shift[0]) - 0.2, abs(shift[1]) - 0.1))
+
+
+def test_smallest_separating_gaps_keep_the_minimum_of_every_row() -> None:
+    """The pruned gaps have the minimum of the full computation at the same first row, skip rows only
+    where the full gap is larger, and keep a NaN row (a degenerate edge) as the worst."""
+    from gaitlab.model.support_polygon import separating_gap_m, smallest_separating_gaps_m
+
+    rng = np.random.default_rng(11)
+    square = np.array([[0.1, 0.05], [-0.1, 0.05], [-0.1, -0.05], [0.1, -0.05]])
+    for trial in range(40):
+        n = 500
+        yaw = rng.uniform(-0.6, 0.6, n)
+        rotation = np.stack([np.cos(yaw), -np.sin(yaw), np.sin(yaw), np.cos(yaw)], axis=1).reshape(n, 2, 2)
+        spread = 0.05 if trial % 2 else 0.4  # feet close together, or far apart with a few close
+        other = np.einsum("nij,kj->nki", rotation, square) + rng.uniform(-spread, spread, (n, 1, 2))
+        other[:, :, 1] += 0.2
+        a = np.broadcast_to(square, (n, 4, 2))
+        full = separating_gap_m(a, other)
+        pruned = smallest_separating_gaps_m(a, other)
+        assert int(np.argmin(pruned)) == int(np.argmin(full))
+        assert pruned.min() == full.min()
+        kept = np.isfinite(pruned)
+        assert np.array_equal(pruned[kept], full[kept])
+        assert np.all(full[~kept] > full.min())
+    same = np.broadcast_to(other[3], other.shape)  # ties: every row holds the minimum
+    assert np.array_equal(smallest_separating_gaps_m(a, same), separating_gap_m(a, same))
+    degenerate = other.copy()
+    degenerate[7, 1] = degenerate[7, 0]
+    with np.errstate(invalid="ignore"):
+        gaps, full = smallest_separating_gaps_m(a, degenerate), separating_gap_m(a, degenerate)
+    assert np.isnan(gaps[7]) and np.isnan(full[7])
