@@ -19,24 +19,24 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from gaitlab.phases.gait import Gait
-from gaitlab.phases.trajectory import phase_rows, phase_start_times_s
+from gaitlab.phases.trajectory import phase_index_of, phase_start_times_s
 from runtime.maths.profile import cosine_profile
 
 
 def _phase_heights(gait: Gait, time_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """CoM height [m], rate, acceleration along eq. (2) of the phases (the stance sole is on the ground)
-    at increasing times `time_s`."""
+    """CoM height [m], rate, acceleration along eq. (2) of the phases (the stance sole is on the ground)."""
     starts = phase_start_times_s(gait)
-    _, phase_samples = phase_rows(gait, time_s)
-    height, rate, acceleration = (np.empty(len(time_s)) for _ in range(3))
-    for i, (phase, rows) in enumerate(zip(gait.phases, phase_samples, strict=True)):
-        tau = np.clip((time_s[rows] - starts[i]) / phase.duration_s, 0.0, 1.0)
-        delta = phase.end.vector[2] - phase.start.vector[2]
-        s, ds = cosine_profile(tau)
-        height[rows] = phase.start.vector[2] + delta * s
-        rate[rows] = delta * ds / phase.duration_s
-        acceleration[rows] = delta / phase.duration_s**2 * 2 * np.pi * np.sin(2 * np.pi * tau)
-    return height, rate, acceleration
+    index = phase_index_of(gait, time_s)
+    phases = gait.phases
+    start = np.array([phase.start.vector[2] for phase in phases])
+    delta = np.array([phase.end.vector[2] - phase.start.vector[2] for phase in phases])
+    duration = np.array([phase.duration_s for phase in phases])
+    peak = np.array([(p.end.vector[2] - p.start.vector[2]) / p.duration_s**2 * 2 * np.pi for p in phases])
+    tau = np.clip((time_s - starts[index]) / duration[index], 0.0, 1.0)
+    s, ds = cosine_profile(tau)
+    height = start[index] + delta[index] * s
+    rate = delta[index] * ds / duration[index]
+    return height, rate, peak[index] * np.sin(2 * np.pi * tau)
 
 
 def _smoothstep(x: np.ndarray, scale: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

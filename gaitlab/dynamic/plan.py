@@ -28,15 +28,15 @@ from gaitlab.dynamic.height import com_height
 from gaitlab.dynamic.lipm import ComPlan, ComProblem, KktSystem, plan_com
 from gaitlab.model.stability import SupportPolygon, phase_polygons
 from gaitlab.phases.gait import Gait
-from gaitlab.phases.posture import SWING, SWING_POSE, SWING_RPY
+from gaitlab.phases.posture import SWING_POSE
 from gaitlab.phases.schema import PhaseKind
 from gaitlab.phases.trajectory import (
     Trajectory,
     phase_start_times_s,
-    sample_phases,
+    phase_task,
     stance_poses_in_world,
+    with_task,
 )
-from runtime.maths.rotations import rpy_to_matrix
 from runtime.robot.model import Robot
 
 
@@ -269,21 +269,21 @@ def swing_trajectory(
     """The gait's eq. (2) trajectory with every swing on its polynomial (`coefficients`, default
     `swing_coefficients(gait)`) and the CoM at its planned height (module docstring); the CoM's
     horizontal path is eq. (2)'s until `with_com` puts the plan in."""
-    base = sample_phases(gait, rate_hz)
-    task, rate = base.task.copy(), base.task_rate.copy()
+    time, index, task, rate, stance_to_world = phase_task(gait, rate_hz)
     task[:, 2], rate[:, 2], _ = com_height(
-        gait, swing_runs(gait), settings.com_bounce_m, settings.com_bounce_phase, base.time_s
+        gait, swing_runs(gait), settings.com_bounce_m, settings.com_bounce_phase, time
     )
     starts = phase_start_times_s(gait)
     ends = starts + [p.duration_s for p in gait.phases]
+    bounds = np.searchsorted(index, np.arange(len(gait.phases) + 1))  # phase i: samples bounds[i]:bounds[i+1]
     runs = swing_runs(gait)
     for (first, last), polynomial in zip(runs, coefficients or swing_coefficients(gait), strict=True):
         t0, t1 = starts[first], ends[last]
-        rows = np.flatnonzero((base.phase_index >= first) & (base.phase_index <= last))
-        value, slope = _evaluate(polynomial, (base.time_s[rows] - t0) / (t1 - t0))
-        task[np.ix_(rows, SWING_POSE)] = value
-        rate[np.ix_(rows, SWING_POSE)] = slope / (t1 - t0)
-    return _with_task(base, task, rate)
+        rows = slice(bounds[first], bounds[last + 1])
+        value, slope = _evaluate(polynomial, (time[rows] - t0) / (t1 - t0))
+        task[rows, SWING_POSE] = value
+        rate[rows, SWING_POSE] = slope / (t1 - t0)
+    return with_task(gait, rate_hz, time, index, task, rate, stance_to_world)
 
 
 def with_com(trajectory: Trajectory, plan: ComPlan) -> Trajectory:
@@ -295,24 +295,6 @@ def with_com(trajectory: Trajectory, plan: ComPlan) -> Trajectory:
     task[:, 0:2] = np.einsum("nji,nj->ni", rotation_xy, position - stance[:, :2, 3])
     rate[:, 0:2] = np.einsum("nji,nj->ni", rotation_xy, velocity)
     return replace(trajectory, task=task, task_rate=rate)
-
-
-def _with_task(base: Trajectory, task: np.ndarray, rate: np.ndarray) -> Trajectory:
-    """`base` with new task vectors and rates; the swing sole poses in the world follow the task."""
-    swing_to_stance = np.zeros((len(task), 4, 4))
-    swing_to_stance[:, :3, :3] = rpy_to_matrix(task[:, SWING_RPY])
-    swing_to_stance[:, :3, 3] = task[:, SWING]
-    swing_to_stance[:, 3, 3] = 1.0
-    swing_to_world = base.transform_stance_to_world @ swing_to_stance
-    left = np.where(base.stance_is_left[:, None, None], base.transform_stance_to_world, swing_to_world)
-    right = np.where(base.stance_is_left[:, None, None], swing_to_world, base.transform_stance_to_world)
-    return replace(
-        base,
-        task=task,
-        task_rate=rate,
-        transform_left_sole_to_world=left,
-        transform_right_sole_to_world=right,
-    )
 
 
 @dataclass(frozen=True)

@@ -60,12 +60,10 @@ def phase_start_times_s(gait: Gait) -> np.ndarray:
     return np.concatenate([[0.0], np.cumsum([phase.duration_s for phase in gait.phases])[:-1]])
 
 
-def phase_rows(gait: Gait, time_s: np.ndarray) -> tuple[np.ndarray, list[slice]]:
-    """The phase index of every sample time (increasing) [s], and the slice of samples of each phase."""
+def phase_index_of(gait: Gait, time_s: np.ndarray) -> np.ndarray:
+    """The phase of every sample time [s] (the last phase from its end on)."""
     starts = phase_start_times_s(gait)
-    index = np.clip(np.searchsorted(starts, time_s, side="right") - 1, 0, len(gait.phases) - 1)
-    bounds = np.searchsorted(index, np.arange(len(gait.phases) + 1))
-    return index, [slice(int(a), int(b)) for a, b in itertools.pairwise(bounds)]
+    return np.clip(np.searchsorted(starts, time_s, side="right") - 1, 0, len(gait.phases) - 1)
 
 
 def stance_poses_in_world(phases: tuple[Phase, ...]) -> list[np.ndarray]:
@@ -90,42 +88,61 @@ def sample(gait: Gait, rate_hz: float = DEFAULT_RATE_HZ) -> Trajectory:
 
 def sample_phases(gait: Gait, rate_hz: float = DEFAULT_RATE_HZ) -> Trajectory:
     """Eq. (2) between the phase postures at `rate_hz` from t = 0 to the last sample period within its duration."""
+    return with_task(gait, rate_hz, *phase_task(gait, rate_hz))
+
+
+def phase_task(
+    gait: Gait, rate_hz: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(time [s], phase index, task, task rate, stance sole to world (n, 4, 4)) of eq. (2) between the
+    phase postures at `rate_hz` (`sample_phases` without the soles' world poses)."""
     starts = phase_start_times_s(gait)
     count = int(np.floor(gait.duration_s * rate_hz + 1e-9)) + 1
     time = np.arange(count) / rate_hz
-    index, phase_samples = phase_rows(gait, time)
-    task = np.empty((count, 12))
-    rate = np.empty((count, 12))
-    stance_poses = stance_poses_in_world(gait.phases)
-    stance_to_world = np.empty((count, 4, 4))
-    for i, (phase, rows) in enumerate(zip(gait.phases, phase_samples, strict=True)):
-        tau = np.clip((time[rows] - starts[i]) / phase.duration_s, 0.0, 1.0)
-        s, ds = cosine_profile(tau)
-        delta = phase.end.vector - phase.start.vector
-        task[rows] = phase.start.vector + s[:, None] * delta
-        rate[rows] = ds[:, None] * delta / phase.duration_s
-        stance_to_world[rows] = stance_poses[i]
-    swing_to_stance = np.zeros((count, 4, 4))
+    index = phase_index_of(gait, time)
+    phases = gait.phases
+    start = np.stack([phase.start.vector for phase in phases])
+    delta = np.stack([phase.end.vector - phase.start.vector for phase in phases])
+    duration = np.array([phase.duration_s for phase in phases])[index]
+    tau = np.clip((time - starts[index]) / duration, 0.0, 1.0)
+    s, ds = cosine_profile(tau)
+    task = start[index] + s[:, None] * delta[index]
+    rate = ds[:, None] * delta[index] / duration[:, None]
+    return time, index, task, rate, np.stack(stance_poses_in_world(phases))[index]
+
+
+def with_task(
+    gait: Gait,
+    rate_hz: float,
+    time_s: np.ndarray,
+    phase_index: np.ndarray,
+    task: np.ndarray,
+    task_rate: np.ndarray,
+    transform_stance_to_world: np.ndarray,
+) -> Trajectory:
+    """The trajectory of task vectors and rates along a gait's phases (`phase_task`); the swing sole's
+    world pose follows the task."""
+    swing_to_stance = np.zeros((len(task), 4, 4))
     swing_to_stance[:, :3, :3] = rpy_to_matrix(task[:, SWING_RPY])
     swing_to_stance[:, :3, 3] = task[:, SWING]
     swing_to_stance[:, 3, 3] = 1.0
-    swing_to_world = stance_to_world @ swing_to_stance
-    stance_is_left = np.array([phase.stance is Side.LEFT for phase in gait.phases])[index]
-    contact = {side: np.array([phase.contact(side) for phase in gait.phases])[index] for side in Side}
-    left = np.where(stance_is_left[:, None, None], stance_to_world, swing_to_world)
-    right = np.where(stance_is_left[:, None, None], swing_to_world, stance_to_world)
+    swing_to_world = transform_stance_to_world @ swing_to_stance
+    stance_is_left = np.array([phase.stance is Side.LEFT for phase in gait.phases])[phase_index]
+    contact = {side: np.array([phase.contact(side) for phase in gait.phases])[phase_index] for side in Side}
+    left = np.where(stance_is_left[:, None, None], transform_stance_to_world, swing_to_world)
+    right = np.where(stance_is_left[:, None, None], swing_to_world, transform_stance_to_world)
     return Trajectory(
         rate_hz=rate_hz,
-        time_s=time,
-        phase_index=index.astype(np.int32),
+        time_s=time_s,
+        phase_index=phase_index.astype(np.int32),
         stance_is_left=stance_is_left,
         contact_left=contact[Side.LEFT],
         contact_right=contact[Side.RIGHT],
         task=task,
-        task_rate=rate,
+        task_rate=task_rate,
         transform_left_sole_to_world=left,
         transform_right_sole_to_world=right,
-        transform_stance_to_world=stance_to_world,
+        transform_stance_to_world=transform_stance_to_world,
         net_displacement=net_displacement(gait),
     )
 
