@@ -8,7 +8,7 @@ gait's plan is corrected for the full dynamics first (`gaitlab.dynamic.analysis`
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import TYPE_CHECKING
 
@@ -85,7 +85,10 @@ class Analyser:
             gait.ik_gains.position_per_s,
             gait.ik_gains.orientation_per_s,
         )
-        return self.analyse_joints(gait, trajectory, ik, np.gradient(ik.qd_rad_s, 1.0 / rate_hz, axis=0))
+        analysis = self.analyse_joints(gait, trajectory, ik, np.gradient(ik.qd_rad_s, 1.0 / rate_hz, axis=0))
+        from gaitlab.contact import planned_contact
+
+        return replace(analysis, contact=planned_contact(analysis))
 
     def analyse_joints(
         self,
@@ -173,8 +176,8 @@ class GaitAnalysis:
     static_margin: MarginSamples
     zmp_margin: MarginSamples
     contact: PlannedContact | None = None
-    """Torques and per-sole contact, when computed with the analysis (a dynamic gait's); else
-    `gaitlab.contact.planned_contact` computes them."""
+    """Torques and per-sole contact (`gaitlab.contact`), computed with the analysis by `Analyser.analyse`
+    (a retimed joint motion's are left to `gaitlab.contact.planned_contact`)."""
     dynamics: DynamicAnalysis | None = None
     """What the checks of a dynamic gait need besides (None for a static gait)."""
 

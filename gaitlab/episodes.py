@@ -53,8 +53,9 @@ moves than the primitives (1 m forward, 0.2 m sideways, 0.5 m diagonally, 1 m ba
 static tables were too slow for (the first has no static version)."""
 KICKS = ("kick_left", "kick_right")
 RETIMED_GAITS = tuple(gait for gait in DEFAULT_GAITS if gait not in KICKS)
-"""The gaits played retimed. The kicks keep their designed timing: retiming slows their kick phase from
-0.35 to 0.54 s (the 20 mm ZMP-excursion limit), and the ball then travels 0.8 m instead of 1.35 m."""
+"""The gaits played retimed. The kicks keep their designed timing: retiming slows their strike (the 20 mm
+ZMP-excursion limit), and the ball then travels less far (measured on the earlier 0.35 s strike: 0.54 s,
+0.8 m instead of 1.35 m)."""
 WRONG_GUESS_STD_M = 0.2
 WRONG_GUESS_STD_RAD = math.radians(10)
 STAND = "stand"

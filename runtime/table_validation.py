@@ -50,8 +50,8 @@ def validate_table(table: JointTable, robot: Robot, path: Path, period_s: float)
         refuse("rate_hz", f"expected {1.0 / period_s:g} Hz (the control rate), found {rate:g}")
     if problems:
         raise InputError(problems)
-    # the inverse dynamics may peak past a motor's limit for an instant (a kick: 114 % of the stance knee's);
-    # the guard saturates the command, and `gaitlab check` judges the plan: only finiteness here
+    # `gaitlab check` judges the plan (`joint_torque`: the inverse dynamics within the motors); a table
+    # exported from a failing gait may still ask more, which the guard saturates: only finiteness here
     feedforward = ("tau_feedforward_Nm",) if table.has_inverse_dynamics else ()
     for name in ("q_desired_rad", "qd_desired_rad_s", "tau_gravity_Nm", *feedforward, "alpha", "time_s"):
         bad = np.argwhere(~np.isfinite(table.arrays[name]))

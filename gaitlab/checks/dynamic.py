@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from gaitlab.analysis import GaitAnalysis
+from gaitlab.checks.limits import joint_torque_check
 from gaitlab.checks.result import CheckResult, Status, at_least, where
 from gaitlab.checks.stability import zmp_margin_check
 from gaitlab.model.stability import margins
@@ -76,25 +77,7 @@ def dynamic_checks(analysis: GaitAnalysis, required_margin_m: float) -> list[Che
             f"tangential contact force / (μ = {mu:g} × normal force)",
         )
     )
-    legs = [robot.joint_index(name) for name in robot.leg_joint_names]
-    torque = dynamics.torque_ratio[:, legs]
-    row, column = np.unravel_index(int(np.argmax(torque)), torque.shape)
-    k, j = int(row), int(column)
-    joint = legs[j]
-    limit = gait.dynamic.max_torque_fraction
     results.append(
-        CheckResult(
-            "joint_torque",
-            Status.PASS if torque[k, j] <= limit else Status.FAIL,
-            float(torque[k, j]),
-            limit,
-            "ratio",
-            where(
-                analysis,
-                k,
-                f"{robot.joint_names[joint]}: {contact.tau_Nm[k, joint]:+.2f} N·m of ±{robot.limits.torque_Nm[joint]:.2f}",
-            ),
-            "inverse dynamics with gearbox friction / motor torque limit",
-        )
+        joint_torque_check(analysis, contact, dynamics.torque_ratio, gait.dynamic.max_torque_fraction)
     )
     return results

@@ -1,4 +1,6 @@
-"""Joint limit checks: positions and speeds, and (static gaits) the gravity torque against the motors."""
+"""Joint limit checks: positions and speeds, and the torques against the motors: the gravity torque
+(static gaits) and the inverse dynamics of the planned motion with gearbox friction (every gait: it is
+what the table feeds forward, so a plan that asks more than a motor gives fails here, not silently)."""
 
 from __future__ import annotations
 
@@ -6,6 +8,8 @@ import numpy as np
 
 from gaitlab.analysis import GaitAnalysis
 from gaitlab.checks.result import CheckResult, Status, ratio_at_most_one, where
+from gaitlab.contact import PlannedContact, planned_contact
+from gaitlab.model.dynamics import motor_torque_ratio
 
 
 def limit_checks(analysis: GaitAnalysis, required_margin_m: float) -> list[CheckResult]:
@@ -48,3 +52,37 @@ def static_torque_checks(analysis: GaitAnalysis, required_margin_m: float) -> li
             "|τ_g| / motor torque limit",
         )
     ]
+
+
+def joint_torque_check(
+    analysis: GaitAnalysis, contact: PlannedContact, torque_ratio: np.ndarray, limit: float
+) -> CheckResult:
+    """`joint_torque`: the leg joints' `torque_ratio` (n, nq), `motor_torque_ratio` of the planned
+    contact's inverse dynamics, at most `limit` at every sample."""
+    robot = analysis.robot
+    legs = [robot.joint_index(name) for name in robot.leg_joint_names]
+    torque = torque_ratio[:, legs]
+    row, column = np.unravel_index(int(np.argmax(torque)), torque.shape)
+    k, joint = int(row), legs[int(column)]
+    return CheckResult(
+        "joint_torque",
+        Status.PASS if torque[k, column] <= limit else Status.FAIL,
+        float(torque[k, column]),
+        limit,
+        "ratio",
+        where(
+            analysis,
+            k,
+            f"{robot.joint_names[joint]}: {contact.tau_Nm[k, joint]:+.2f} N·m of ±{robot.limits.torque_Nm[joint]:.2f}",
+        ),
+        "inverse dynamics with gearbox friction / motor torque limit",
+    )
+
+
+def motion_torque_checks(analysis: GaitAnalysis, required_margin_m: float) -> list[CheckResult]:
+    """`joint_torque` of a static gait: its planned motion's inverse dynamics (the table's feed-forward)
+    within the motor limits (a dynamic gait's, within `dynamic.max_torque_fraction` of them, is in
+    `gaitlab.checks.dynamic`)."""
+    contact = planned_contact(analysis)
+    ratio = motor_torque_ratio(analysis.robot, contact.tau_Nm, analysis.ik.qd_rad_s)
+    return [joint_torque_check(analysis, contact, ratio, 1.0)]

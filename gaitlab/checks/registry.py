@@ -2,8 +2,9 @@
 
 A family is a function (analysis, required static margin [m]) → its check results; adding a check
 means adding it to a family, or a family to `FAMILIES`. A gait's `stability` picks its families: a
-static gait keeps its CoM over the polygon and its gravity torque within the motors; a dynamic one
-its ZMP, capture point, friction and inverse-dynamics torque (`gaitlab.checks.dynamic`).
+static gait keeps its CoM over the polygon, and its gravity torque and the inverse dynamics of its
+motion within the motors; a dynamic one its ZMP, capture point, friction and inverse-dynamics torque
+(`gaitlab.checks.dynamic`).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from gaitlab.checks.chaining import chaining_checks
 from gaitlab.checks.dynamic import dynamic_checks
 from gaitlab.checks.feet import feet_checks
 from gaitlab.checks.ik import ik_checks
-from gaitlab.checks.limits import limit_checks, static_torque_checks
+from gaitlab.checks.limits import limit_checks, motion_torque_checks, static_torque_checks
 from gaitlab.checks.result import CheckResult, GaitReport
 from gaitlab.checks.stability import stability_checks
 from gaitlab.phases.schema import Stability
@@ -27,6 +28,7 @@ FAMILIES: dict[Stability, tuple[CheckFamily, ...]] = {
         stability_checks,
         limit_checks,
         static_torque_checks,
+        motion_torque_checks,
         feet_checks,
         ik_checks,
         chaining_checks,

@@ -7,8 +7,8 @@ mirror: true
 kick:
   foot: right
   backswing_m: 0.08
-  reach_m: 0.20
+  reach_m: 0.24
   lift_height_m: 0.05
   kick_height_m: 0.04
-  com_height_m: 0.62
-  durations_s: {initial: 1.0, backswing: 1.0, kick: 0.35, retract: 0.6, place: 0.6, final: 1.0}
+  com_height_m: 0.63
+  durations_s: {initial: 1.0, backswing: 1.0, kick: 0.42, retract: 0.6, place: 0.6, final: 1.0}
