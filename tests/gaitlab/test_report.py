@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from gaitlab.cli import main
+from gaitlab.phases.load import load_gait
 from gaitlab.present.report.build import ReportResult, _unique_slugs, build_report, write_report
 from runtime.errors import InputError
 from tests.paths import REPOSITORY
@@ -353,3 +354,41 @@ def test_headless_chromium_renders_a_gait_page(
     kept = SCREENSHOTS / f"{simulated_report.gaits[0].gait}.png"
     shutil.copyfile(out, kept)
     print(f"screenshot: {kept}")
+
+
+SHORT_DYNAMIC_WALK = """robot: tulip
+stability: dynamic
+walk:
+  steps: 5
+  step_length_m: 0.14
+  lift_height_m: 0.03
+  com_height_m: 0.61
+  step_period_s: 0.48
+  double_support_fraction: 0.06
+  durations_s: {initial: 0.5, final: 0.5}
+"""
+
+
+def test_a_dynamic_walk_page_plots_speed_against_step_length(tmp_path: Path) -> None:
+    """A dynamic walk straight ahead, simulated: its page shows the sweep of its step length (issue 15),
+    and the sweep's planned speeds are the closed form (steps − 1) · step length / duration (the timing
+    stays the file's); the static walk's page has no such plot (`test_simulated_page_reports_the_playback`)."""
+    from gaitlab.dynamic.sweep import step_length_sweep
+    from gaitlab.present.report.build import SWEEP_FRACTIONS
+
+    source = tmp_path / "short_dynamic_walk.yaml"
+    source.write_text(SHORT_DYNAMIC_WALK)
+    result = write_report([source], tmp_path / "report")
+    (walk,) = result.gaits
+    page = result.index.parent / walk.page
+    checker = assert_page_resolves(page)
+    alts = {Path(unquote(str(image["src"]))).name: image["alt"] for image in checker.images}
+    assert alts.get("sim_speed_sweep.png") == "mean speed against step length, planned and in MuJoCo"
+    assert "Line: planned mean speed" in " ".join(checker.text)
+    lengths = [round(f * 0.14, 4) for f in SWEEP_FRACTIONS]
+    points = step_length_sweep(source, lengths, simulate=False)
+    duration = load_gait(source).duration_s
+    planned = [p for p in points if p.planned_speed_m_s is not None]
+    assert len(planned) >= len(lengths) // 2
+    for point in planned:
+        assert point.planned_speed_m_s == pytest.approx(4 * point.step_length_m / duration, rel=1e-6)
