@@ -6,11 +6,14 @@ the force-weighted centres of pressure at the table's ZMP."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from gaitlab.analysis import GaitAnalysis, analyser_for
 from gaitlab.checks.registry import run_checks
+from gaitlab.cli import main
 from gaitlab.export import build_table
 from gaitlab.phases.load import load_gait
 from runtime.robot.model import Robot
@@ -114,3 +117,40 @@ def test_each_centre_of_pressure_lies_under_its_sole_and_they_average_to_the_zmp
         weighted += force[:, 2:3] * cop[:, :2]
     normal = arrays["force_left_in_world_N"][:, 2] + arrays["force_right_in_world_N"][:, 2]
     np.testing.assert_allclose(weighted / normal[:, None], arrays["position_zmp_in_world_m"], atol=1e-9)
+
+
+def test_joint_torque_check_of_a_static_gait_is_its_feedforward_against_the_motors(
+    step: tuple[GaitAnalysis, JointTable], tulip: Robot
+) -> None:
+    """The check judges what the table feeds forward (checked against pinocchio above): the worst leg
+    joint's (|τ_ff| + Coulomb friction) / motor limit over every sample."""
+    analysis, table = step
+    check = next(r for r in run_checks(analysis).results if r.name == "joint_torque")
+    legs = [tulip.joint_index(name) for name in tulip.leg_joint_names]
+    ratio = (np.abs(table.arrays["tau_feedforward_Nm"]) + tulip.friction_Nm) / tulip.limits.torque_Nm
+    k = int(np.argmax(ratio[:, legs].max(axis=1)))
+    assert check.worst == pytest.approx(ratio[:, legs].max(), rel=1e-12)
+    assert check.where.time_s == pytest.approx(table.arrays["time_s"][k])
+    assert check.limit == 1.0 and check.status.value == "pass"
+
+
+def test_a_static_kick_whose_strike_asks_more_than_the_motors_fails_its_check(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The kick as it was before its redesign (a 0.35 s strike over 0.20 m, CoM at 0.62 m): its static
+    torque is within the motors, its inverse dynamics asks 115 % of the stance knee's, and `gaitlab
+    check` exits 1 naming that joint, the phase and the time."""
+    shipped = (REPOSITORY / "gaits" / "tulip" / "kick_right.yaml").read_text()
+    path = tmp_path / "fast_kick.yaml"
+    path.write_text(
+        shipped.replace("reach_m: 0.24", "reach_m: 0.20")
+        .replace("com_height_m: 0.63", "com_height_m: 0.62")
+        .replace("kick: 0.42,", "kick: 0.35,")
+    )
+    assert main(["check", str(path), "--no-progress"]) == 1
+    lines = capsys.readouterr().out.splitlines()
+    static = next(line for line in lines if "static_torque" in line)
+    torque = next(line for line in lines if "joint_torque" in line)
+    assert static.split()[0] == "ok"
+    assert torque.split()[0] == "FAIL" and "phase 2 'kick'" in torque and "left_knee" in torque
+    assert float(torque.split()[2]) > 1.1
