@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from gaitlab.model.per_robot import per_robot
 from gaitlab.model.support_polygon import separating_gap_m
 from gaitlab.phases.compose import Draft, compose_kick, compose_walk
 from gaitlab.phases.gait import Gait, Phase
@@ -232,7 +233,7 @@ def _trajectory_problems(gait: Gait, robot: Robot, document: YamlDocument) -> li
     close = np.abs(poses[Side.LEFT][:, 2, 3] - poses[Side.RIGHT][:, 2, 3]) < box_height
     overlap = close & (separating_gap_m(corners[Side.LEFT][..., :2], corners[Side.RIGHT][..., :2]) < -1e-6)
     report(overlap, overlap.astype(float), "the feet interpenetrate")
-    reach = LegReach.of(robot)
+    reach = per_robot(robot, LegReach.of)
     for stance in Side:
         rows = np.flatnonzero(samples["stance_is_left"] == (stance is Side.LEFT))
         if len(rows) == 0:
