@@ -48,12 +48,19 @@ def test_dynamic_walk_to_a_checked_table(tmp_path: Path) -> None:
     analyse_s = median_s(lambda: analyser_for(gait).analyse(gait), 7)
     static_s = median_s(lambda: _pipeline(static), 7)
     dynamic_s = median_s(lambda: _pipeline(dynamic), 7)
+    cpu = time.process_time_ns
+    static_cpu_s, dynamic_cpu_s = (
+        median_s(lambda: _pipeline(static), 7, cpu),
+        median_s(lambda: _pipeline(dynamic), 7, cpu),
+    )
     print(
         f"\n10 s walks, 1 kHz tables (first run with compilation or cache load: {first * 1000:.0f} ms)\n"
-        f"  static  (eq. 2):  load + IK + checks + table          {static_s * 1000:8.1f} ms\n"
+        f"  static  (eq. 2):  load + IK + checks + table          {static_s * 1000:8.1f} ms"
+        f"   (CPU time {static_cpu_s * 1000:.1f} ms)\n"
         f"  dynamic ({gait.duration_s:.2f} s): load + plan + correction + checks + table {dynamic_s * 1000:8.1f} ms"
-        f"   (target 100 ms)\n"
+        f"   (CPU time {dynamic_cpu_s * 1000:.1f} ms; target 100 ms)\n"
         f"    of which load + pendulum plan                   {load_s * 1000:8.1f} ms\n"
         f"    of which correction rounds ({analysis.dynamics.correction_rounds}) + analysis     {analyse_s * 1000:8.1f} ms\n"
         f"  ratio dynamic / static                            {dynamic_s / static_s:8.2f} x"
+        f"   (CPU time {dynamic_cpu_s / static_cpu_s:.2f} x)"
     )

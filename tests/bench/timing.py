@@ -1,4 +1,5 @@
-"""Median wall time of repeated calls, the common measure of the benchmarks."""
+"""Median wall time of repeated calls, the common measure of the benchmarks (or, on a shared machine,
+the median processor time of this process, which other processes inflate less)."""
 
 from __future__ import annotations
 
@@ -7,13 +8,15 @@ import time
 from collections.abc import Callable
 
 
-def median_s(function: Callable[[], object], repeats: int) -> float:
-    """Median time of `repeats` calls of `function` [s]."""
+def median_s(
+    function: Callable[[], object], repeats: int, clock: Callable[[], int] = time.perf_counter_ns
+) -> float:
+    """Median time of `repeats` calls of `function` [s] on `clock` [ns] (`time.process_time_ns`: CPU time)."""
     samples = []
     for _ in range(repeats):
-        started = time.perf_counter_ns()
+        started = clock()
         function()
-        samples.append(time.perf_counter_ns() - started)
+        samples.append(clock() - started)
     return statistics.median(samples) / 1e9
 
 
