@@ -34,8 +34,10 @@ LOST_TASK_M = 1e-3
 """A CLIK position error beyond this [m] means the IK has lost the task."""
 SOLVE_RESIDUAL_LIMIT = 1e-6
 
-CHUNK_SAMPLES = 200
-"""Samples per compiled `mapaccum` call: one compiled function per stance serves every gait length."""
+CHUNK_SAMPLES = 100
+"""Samples per compiled `mapaccum` call: one compiled function per stance serves every gait length.
+Each run on one stance foot pads its last call to a whole chunk; a dynamic step's run is about 0.5 s
+(100 samples at the correction rounds' 200 Hz), so 200 evaluated half the CLIK steps in vain there."""
 
 
 def orientation_error_and_L(rotation_desired: ca.SX, rotation_actual: ca.SX) -> tuple[ca.SX, ca.SX]:
