@@ -8,9 +8,9 @@ description: 'Kick with the right foot. [Scaled from tulip/kick_right.yaml by ga
 kick:
   foot: right
   backswing_m: 0.0607
-  reach_m: 0.1214
+  reach_m: 0.1457
   lift_height_m: 0.0379
   kick_height_m: 0.0303
   com_height_m: 0.4474
-  durations_s: {initial: 1.0, backswing: 1.0, kick: 0.35, retract: 0.6, place: 
+  durations_s: {initial: 1.0, backswing: 1.0, kick: 0.42, retract: 0.6, place: 
       0.6, final: 1.0}

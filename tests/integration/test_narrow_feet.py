@@ -2,8 +2,8 @@
 (a ZMP check with limit 0) and fell in every MuJoCo run. The check now asks for the robot's
 `required_zmp_margin_m`, the ZMP excursion the plan leaves to the controller:
 
-- TULip's 0.20 m kick puts the ZMP 11 mm outside the narrow stance foot: refused, and it falls;
-- the gentler 0.16 m kick of before keeps 11 mm inside it: more than TULip's 8 mm, and it plays without a
+- TULip's shipped kick (0.24 m) puts the ZMP outside the narrow stance foot: refused, and it falls;
+- a gentler 0.16 m kick with slower weight shifts keeps 11 mm inside it: more than TULip's 8 mm, and it plays without a
   fall with the table's inverse dynamics fed forward, while with static gravity alone fed forward (the
   case the 20 mm default margin of robots on default gains is designed against) the same table falls.
 """
@@ -27,13 +27,13 @@ WIDE = "[[0.10, 0.05], [-0.10, 0.05], [-0.10, -0.05], [0.10, -0.05]]"
 NARROW = "[[0.10, 0.025], [-0.10, 0.025], [-0.10, -0.025], [0.10, -0.025]]"
 KICK = REPOSITORY / "gaits" / "tulip" / "kick_right.yaml"
 GENTLER = (
-    ("reach_m: 0.20", "reach_m: 0.16"),
+    ("reach_m: 0.24", "reach_m: 0.16"),
     (
-        "durations_s: {initial: 1.0, backswing: 1.0, kick: 0.35, retract: 0.6, place: 0.6, final: 1.0}",
-        "durations_s: {initial: 1.5, backswing: 1.2, kick: 0.35, retract: 0.8, place: 1.0, final: 1.5}",
+        "durations_s: {initial: 1.0, backswing: 1.0, kick: 0.42, retract: 0.6, place: 0.6, final: 1.0}",
+        "durations_s: {initial: 1.5, backswing: 1.2, kick: 0.42, retract: 0.8, place: 1.0, final: 1.5}",
     ),
 )
-"""The shipped kick of before main's 0.20 m (reach and durations)."""
+"""The shipped kick with the reach and the slower weight shifts of the 0.16 m kick of before."""
 
 
 def gaitlab(robots: Path, *arguments: str) -> subprocess.CompletedProcess[str]:
