@@ -5,10 +5,10 @@ The robot stands on the field scene of `runtime.soccer.field` with the ball. Eve
 is played by the `Player` (PD + gravity compensation at 1 kHz, guarded and supervised), continuing from
 the state the previous one left; a head-only decision plays the standing table for `HEAD_MOTION_S`
 while the head turns. The head is pointed during every table at the decision's yaw and pitch. After
-every decision the left head camera is rendered (320×240, MuJoCo offscreen: set `MUJOCO_GL=egl` before
+every decision both head cameras are rendered (320×240, MuJoCo offscreen: set `MUJOCO_GL=egl` before
 mujoco is first imported when there is no display) and `runtime.soccer.perception.observe_frame` feeds the
-detections to the particle filter and the ball filter, with the camera pose from the measured joints
-and the IMU. The kick is whatever the kicking foot does to the simulated ball.
+left camera's detections to the particle filter and the ball filter, with the camera poses from the
+measured joints and the IMU; the right camera's ball cross-checks the left's distance (stereo). The kick is whatever the kicking foot does to the simulated ball.
 
 The referee watches the ball every `REFEREE_EVERY` control periods: a goal or own goal ends the episode
 when the table that caused it ends; a ball out of the field is put back 0.3 m inside at the end of the
@@ -43,6 +43,8 @@ from runtime.soccer.world_model import WorldModel
 from runtime.table import JointTable
 
 CAMERA = "left_camera"
+SECOND_CAMERA = "right_camera"
+"""The other camera of the stereo pair: its ball cross-checks the left camera's (`observe_frame`)."""
 HEAD_MOTION_S = 1.0
 """Length of a head-only decision [s]."""
 REFEREE_EVERY = 20
@@ -108,7 +110,9 @@ class SimulatedEpisode(Episode):
             role,
         )
         self.head_joints = (head_yaw, head_pitch)
-        model = build_field_scene(robot, field_description, ball_m, start, vision.camera, (CAMERA,)).compile()
+        model = build_field_scene(
+            robot, field_description, ball_m, start, vision.camera, (CAMERA, SECOND_CAMERA)
+        ).compile()
         self.sim = MujocoSim(robot, model)
         self.sim.reset(robot.q_standing_rad)
         place_robot(self.sim, start)
@@ -166,8 +170,7 @@ class SimulatedEpisode(Episode):
                 (state.time_s, robot.x_m, robot.y_m, robot.yaw_rad, float(ball[0]), float(ball[1]))
             )
         if self.keep_frames and state.time_s >= len(self.video) * VIDEO_PERIOD_S:
-            self.renderer.update_scene(self.sim.data, camera=CAMERA)
-            self.video.append((state.time_s, self.renderer.render().copy()))
+            self.video.append((state.time_s, self._render(CAMERA)))
 
     def _run(self, table: JointTable, decision: Decision, duration_s: float | None = None) -> Outcome | None:
         targets = dict(zip(self.head_joints, (decision.head_yaw_rad, decision.head_pitch_rad), strict=True))
@@ -197,15 +200,24 @@ class SimulatedEpisode(Episode):
 
     # -- seeing ---------------------------------------------------------------------------------
 
+    def _render(self, camera: str) -> np.ndarray:
+        """The current frame of one head camera (8-bit RGB, a copy)."""
+        self.renderer.update_scene(self.sim.data, camera=camera)
+        return self.renderer.render().copy()
+
     def observe(self) -> None:
         state = self.state
         self.world_model.update_state(state)
         started = time.perf_counter()
-        self.renderer.update_scene(self.sim.data, camera=CAMERA)
-        image = self.renderer.render()
+        image, second_image = (self._render(camera) for camera in (CAMERA, SECOND_CAMERA))
         self._timed("render", started)
-        pose = camera_pose_in_robot(self.robot, state.q_rad, state.quat_torso_to_world_wxyz, CAMERA)
-        observation = observe_frame(self.world_model, self.detector, image, pose, state.time_s)
+        pose, second_pose = (
+            camera_pose_in_robot(self.robot, state.q_rad, state.quat_torso_to_world_wxyz, camera)
+            for camera in (CAMERA, SECOND_CAMERA)
+        )
+        observation = observe_frame(
+            self.world_model, self.detector, image, pose, state.time_s, (second_image, second_pose)
+        )
         ball = observation.detections.ball
         if ball is not None:
             robot, ball_xy = self.truth()
@@ -214,6 +226,4 @@ class SimulatedEpisode(Episode):
             error_m = float(np.hypot(*(seen_r - truth_r)))
             self.ball_detections.append((float(np.hypot(*truth_r)), error_m, observation.ball_used))
         if self.keep_frames:
-            self.frames.append(
-                Frame(image.copy(), observation, self.world_model.localization.particles.copy())
-            )
+            self.frames.append(Frame(image, observation, self.world_model.localization.particles.copy()))

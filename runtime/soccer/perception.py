@@ -1,4 +1,4 @@
-"""One camera frame into the world model: detections to the localization and the ball filter.
+"""One camera frame (or a stereo pair) into the world model: detections to the localization and the ball filter.
 
 The camera pose the detector needs is expressed in the robot's ground frame R, from what the robot
 itself measures: the joint angles (leg and head forward kinematics) and the IMU's roll and pitch. R is
@@ -19,6 +19,7 @@ from runtime.robot.model import Robot
 from runtime.robot.side import SIDES
 from runtime.soccer.localization import post_observations
 from runtime.soccer.vision import BallDetection, CameraPose, Detections, Detector
+from runtime.soccer.vision.stereo import StereoBall, stereo_agrees, stereo_ball
 from runtime.soccer.world_model import WorldModel
 
 IN_VIEW_MARGIN_PX = 30
@@ -74,16 +75,26 @@ class Observation:
     camera_pose: CameraPose
     detections: Detections
     ball_used: bool
-    """The detected ball went into the ball filter (its two distances agreed)."""
+    """The detected ball went into the ball filter (its distances agreed)."""
+    stereo: StereoBall | None = None
+    """The ball triangulated from both cameras (in R), when both saw it."""
 
 
 def observe_frame(
-    world_model: WorldModel, detector: Detector, image_rgb: np.ndarray, camera_pose: CameraPose, time_s: float
+    world_model: WorldModel,
+    detector: Detector,
+    image_rgb: np.ndarray,
+    camera_pose: CameraPose,
+    time_s: float,
+    second_camera: tuple[np.ndarray, CameraPose] | None = None,
 ) -> Observation:
     """Detect ball, posts and line points in `image_rgb` (camera at `camera_pose` in R); weigh the
     particles by the lines and posts, then put a seen ball into F with the updated pose estimate, if its
-    two distances agree (`_consistent`). A ball not seen at all where the estimate puts it in plain view
-    is forgotten (`WorldModel.missed_ball`); otherwise the ball filter only advances to `time_s`."""
+    distances agree (`size_agrees_with_ground`; and, when `second_camera` (its frame and pose in R) sees the ball
+    too, its stereo distance: `runtime.soccer.vision.stereo`). A ball not seen at all where the
+    estimate puts it in plain view is forgotten (`WorldModel.missed_ball`); otherwise the ball filter
+    only advances to `time_s`. A ball only one camera sees (near an image border) is judged by the
+    first camera's two distances alone."""
     found = detector.detect(image_rgb, camera_pose)
     rotation = camera_pose.rotation_camera_to_world
     camera_yaw = math.atan2(rotation[1, 0], rotation[0, 0])
@@ -92,17 +103,23 @@ def observe_frame(
         points if len(points) else None, post_observations(found.posts, camera_yaw)
     )
     ball = found.ball
-    used = ball is not None and _consistent(ball, camera_pose)
+    used = ball is not None and size_agrees_with_ground(ball, camera_pose)
+    stereo = None
+    if ball is not None and second_camera is not None:
+        other = detector.detect_ball(*second_camera)
+        if other is not None:
+            stereo = stereo_ball(ball, camera_pose, other, second_camera[1])
+            used = used and stereo_agrees(ball.distance_m, stereo, detector.camera.fx)
     if ball is not None and used:
         world_model.observe_ball(ball.position_on_ground_m[:2], time_s)
     elif ball is None and _ball_expected_in_view(world_model, detector, camera_pose):
         world_model.missed_ball(time_s)
     else:  # nothing seen, or a ball hidden in part (behind a foot): its direction is not to be trusted
         world_model.predict(time_s)
-    return Observation(time_s, camera_pose, found, used)
+    return Observation(time_s, camera_pose, found, used, stereo)
 
 
-def _consistent(ball: BallDetection, camera_pose: CameraPose) -> bool:
+def size_agrees_with_ground(ball: BallDetection, camera_pose: CameraPose) -> bool:
     """Whether the distance from the ball's apparent size and the distance to where its direction meets
     the ball-centre plane agree within `SIZE_GROUND_AGREEMENT` (a ball partly hidden by the robot's own
     feet looks far smaller: 12 m for one 0.5 m away, measured)."""

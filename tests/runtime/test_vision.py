@@ -115,8 +115,11 @@ def _scene_model(robot: Robot) -> Any:
     ).compile()
 
 
-def render_cases(cases: list[dict[str, Any]], timing_frames: int = 0) -> dict[str, np.ndarray]:
-    """Render the left head camera for every case; ground truth beside every frame."""
+def render_cases(
+    cases: list[dict[str, Any]], timing_frames: int = 0, more_cameras: tuple[str, ...] = ()
+) -> dict[str, np.ndarray]:
+    """Render the left head camera for every case; ground truth beside every frame. Each of
+    `more_cameras` is rendered too, as `<camera>_rgb` with its pose `<camera>_position`, `_rotation`."""
     import mujoco
 
     from runtime.sim.mujoco_backend import MujocoSim
@@ -178,6 +181,15 @@ def render_cases(cases: list[dict[str, Any]], timing_frames: int = 0) -> dict[st
         out["camera_position"].append(sim.data.site_xpos[camera_site].copy())
         out["camera_rotation"].append(sim.data.site_xmat[camera_site].reshape(3, 3).copy())
         out["ball"].append(sim.data.body("ball").xpos.copy())
+        for other in more_cameras:
+            renderer.update_scene(sim.data, camera=other)
+            site = model.site(other).id
+            for key, value in (
+                ("rgb", renderer.render().copy()),
+                ("position", sim.data.site_xpos[site].copy()),
+                ("rotation", sim.data.site_xmat[site].reshape(3, 3).copy()),
+            ):
+                out.setdefault(f"{other}_{key}", []).append(value)
     arrays = {key: np.array(value) for key, value in out.items()}
     if timing_frames:  # the last case again and again; a physics step as the baseline
         started = time.perf_counter()
@@ -194,11 +206,13 @@ def render_cases(cases: list[dict[str, Any]], timing_frames: int = 0) -> dict[st
 
 
 def render_in_subprocess(
-    cases: list[dict[str, Any]], folder: Path, timing_frames: int = 0
+    cases: list[dict[str, Any]], folder: Path, timing_frames: int = 0, more_cameras: tuple[str, ...] = ()
 ) -> dict[str, np.ndarray]:
     """`render_cases` in a fresh interpreter whose MUJOCO_GL defaults to egl (see the module docstring)."""
     request, result = folder / "cases.json", folder / "frames.npz"
-    request.write_text(json.dumps({"cases": cases, "timing_frames": timing_frames}))
+    request.write_text(
+        json.dumps({"cases": cases, "timing_frames": timing_frames, "more_cameras": list(more_cameras)})
+    )
     return run_renderer("tests.runtime.test_vision", request, result)
 
 
@@ -621,5 +635,5 @@ def test_goal_posts_are_found_where_they_stand(
 
 if __name__ == "__main__":
     request = json.loads(Path(sys.argv[1]).read_text())
-    rendered = render_cases(request["cases"], request["timing_frames"])
+    rendered = render_cases(request["cases"], request["timing_frames"], tuple(request["more_cameras"]))
     np.savez_compressed(sys.argv[2], allow_pickle=False, **rendered)

@@ -40,6 +40,7 @@ from runtime.soccer.vision.segmentation import (
     calibrate_thresholds,
     rgb_to_hsv,
 )
+from runtime.soccer.vision.stereo import StereoBall, stereo_agrees, stereo_ball, triangulate
 
 __all__ = [
     "BallDetection",
@@ -56,6 +57,7 @@ __all__ = [
     "GoalPost",
     "HsvRange",
     "LinePoints",
+    "StereoBall",
     "VisionConfig",
     "bearing_elevation_rad",
     "build_detector",
@@ -66,6 +68,9 @@ __all__ = [
     "detect_line_points",
     "load_vision_config",
     "rgb_to_hsv",
+    "stereo_agrees",
+    "stereo_ball",
+    "triangulate",
 ]
 
 

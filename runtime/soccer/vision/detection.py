@@ -442,12 +442,23 @@ class Detector:
         self.sizes = sizes
         _ = camera.row_prefix_sums  # build the per-pixel maps now, not in the first frame
 
-    def detect(self, image_rgb: np.ndarray, pose: CameraPose) -> Detections:
-        """Segment an 8-bit RGB frame (H, W, 3) taken from `pose` and find ball, posts and lines."""
+    def _labels(self, image_rgb: np.ndarray) -> np.ndarray:
+        """The colour classes of an 8-bit RGB frame (H, W, 3) of this camera's size."""
         size = (self.camera.height, self.camera.width)
         if np.shape(image_rgb)[:2] != size:
             raise ValueError(f"expected a {size[0]} x {size[1]} frame, found {np.shape(image_rgb)}")
-        labels = self.table.classify(image_rgb)
+        return self.table.classify(image_rgb)
+
+    def detect_ball(self, image_rgb: np.ndarray, pose: CameraPose) -> BallDetection | None:
+        """Only the ball in a frame taken from `pose` (the second camera of a stereo pair)."""
+        runs = Runs.of_labels(self._labels(image_rgb))
+        return detect_ball(
+            runs, self.camera, pose, self.sizes.ball_diameter_m, self.parameters.ball_min_pixels
+        )
+
+    def detect(self, image_rgb: np.ndarray, pose: CameraPose) -> Detections:
+        """Segment an 8-bit RGB frame (H, W, 3) taken from `pose` and find ball, posts and lines."""
+        labels = self._labels(image_rgb)
         runs = Runs.of_labels(labels)
         parameters = self.parameters
         posts = [
