@@ -125,6 +125,8 @@ class EpisodeSpec:
     pose_error: tuple[float, float, float] | None = None
     """Where the localization starts, off the true start: (dx [m], dy [m], dyaw [rad]) in F, with a
     spread of `WRONG_GUESS_STD_M` and `WRONG_GUESS_STD_RAD`; None: at the true start."""
+    frame_rate_hz: float = 0.0
+    """Frames while the tables play [Hz]; 0: only after every decision (`SimulatedEpisode`)."""
 
 
 @dataclass(frozen=True)
@@ -152,8 +154,19 @@ class EpisodeSummary:
     """When each decision was carried out: (time [s], its table or "" for a head motion, position error
     [m], |heading error| [rad]) of the pose estimate."""
     loop_wall_s: dict[str, float]
-    """Wall time per part of the loop [s]: tables (MuJoCo physics and the controller), render (the head
-    camera), observe (render + vision + localization + ball filter), strategy."""
+    """Wall time per part of the loop [s]: tables (MuJoCo physics and the controller, and the frames
+    while playing), render (both head cameras, every frame), observe (render + vision + localization
+    + ball filter after a decision), frames while playing (the same while a table plays), vision (the
+    on-board part of every frame: detection, stereo, localization, ball filter), strategy."""
+    frames: int
+    """Frames perceived, after decisions and while the tables played."""
+    tracking: list[tuple[float, float, float, float]]
+    """Every 0.1 s: (time [s], position error [m], |heading error| [rad], ball error [m] or NaN
+    without an estimate) of the world model against the truth (`SimulatedEpisode.tracking`)."""
+    camera_rates_rad_s: list[float]
+    """The left camera's true angular speed at every frame taken while a table played [rad/s]."""
+    camera_pose_errors: list[tuple[float, float]]
+    """At those frames: the measured camera pose in R against the truth, (position [m], angle [rad])."""
 
     def line(self) -> str:
         x, y, yaw = self.robot_xy_yaw
@@ -189,6 +202,7 @@ def run_episode(spec: EpisodeSpec) -> EpisodeSummary:
         **_initial_guess(spec),
         role=spec.role,
         keep_frames=spec.record is not None,
+        frame_rate_hz=spec.frame_rate_hz,
     )
     try:
         result = episode.run(spec.time_limit_s)
@@ -219,6 +233,10 @@ def run_episode(spec: EpisodeSpec) -> EpisodeSummary:
             for step in result.steps
         ],
         dict(episode.wall_s),
+        episode.frames_seen,
+        list(episode.tracking),
+        list(episode.camera_rates_rad_s),
+        list(episode.camera_pose_errors),
     )
 
 
@@ -247,6 +265,7 @@ def episode_specs(
     tables: dict[str, Path],
     record: Path | None,
     pose_error: tuple[float, float, float] | None = None,
+    frame_rate_hz: float = 0.0,
 ) -> list[EpisodeSpec]:
     """`count` episodes from `runtime.sim.episode.random_starts(seed)`; the first is recorded if `record`."""
     from runtime.sim.episode import random_starts
@@ -266,6 +285,7 @@ def episode_specs(
             {name: str(path) for name, path in tables.items()},
             str(record) if record is not None and index == 0 else None,
             pose_error,
+            frame_rate_hz,
         )
         for index, (robot, ball) in enumerate(starts)
     ]

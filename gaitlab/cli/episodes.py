@@ -55,6 +55,14 @@ def register(commands: Subcommands) -> None:
         metavar=("DX", "DY", "DYAW_DEG"),
         help="start the localization this far off the true start [m, m, deg] (default: at the start)",
     )
+    episodes.add_argument(
+        "--frame-rate",
+        type=number("a finite number of 0 or more", minimum=0.0),
+        default=0.0,
+        metavar="HZ",
+        help="frames while the tables play, with their planned motion as odometry between frames "
+        "(vision while walking); 0: only after every decision (default: 0)",
+    )
     episodes.set_defaults(run=run)
 
 
@@ -73,6 +81,7 @@ def run(args: argparse.Namespace) -> int:
         args.record,
         args.json,
         pose_error,
+        frame_rate_hz=args.frame_rate,
     )
 
 
@@ -88,6 +97,7 @@ def run_episodes(
     pose_error: tuple[float, float, float] | None = None,
     robot_name: str = "tulip",
     field_name: str = "robocup_2012_adult",
+    frame_rate_hz: float = 0.0,
 ) -> int:
     """Run the episodes, print each as it ends and the score; write `json_out`. Exit 1 on a fall or an
     own goal."""
@@ -99,7 +109,9 @@ def run_episodes(
         raise UsageError(f"--time-limit must be positive, found {time_limit_s}")
     tables = find_tables(tables_folder)
     validate_tables(tables, robot_name)
-    specs = episode_specs(count, seed, time_limit_s, role, robot_name, field_name, tables, record, pose_error)
+    specs = episode_specs(
+        count, seed, time_limit_s, role, robot_name, field_name, tables, record, pose_error, frame_rate_hz
+    )
     print(
         f"{count} {role} episode(s) in MuJoCo, up to {time_limit_s:.0f} s each, {jobs} worker(s); tables from {tables_folder}/",
         flush=True,
@@ -142,7 +154,27 @@ def _print_score(
                 f"{100 * errors[len(errors) // 2]:.1f} cm (median), {100 * errors[-1]:.1f} cm (worst); "
                 f"{refused} partly hidden detection(s) refused"
             )
+    _print_tracking(summaries)
     for summary in summaries:
         if summary.record:
             print(f"wrote {summary.record} (open with: rerun {summary.record})")
     sys.stdout.flush()
+
+
+def _print_tracking(summaries: list[EpisodeSummary]) -> None:
+    """The estimates against the truth every 0.1 s of every episode: median and 95th percentile."""
+    import numpy as np
+
+    rows = np.array([row for s in summaries for row in s.tracking], dtype=float).reshape(-1, 4)
+    if not len(rows):
+        return
+    ball = rows[:, 3][np.isfinite(rows[:, 3])]
+    position, heading = np.percentile(rows[:, 1], [50, 95]), np.degrees(np.percentile(rows[:, 2], [50, 95]))
+    line = (
+        f"  estimates against the truth every 0.1 s: position {100 * position[0]:.1f} / {100 * position[1]:.1f} cm, "
+        f"heading {heading[0]:.1f} / {heading[1]:.1f} deg"
+    )
+    if len(ball):
+        ball_cm = 100 * np.percentile(ball, [50, 95])
+        line += f", ball {ball_cm[0]:.1f} / {ball_cm[1]:.1f} cm"
+    print(line + " (median / 95 %)")

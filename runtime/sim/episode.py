@@ -2,8 +2,9 @@
 
 An `Episode` runs decisions until a goal, an own goal, a fall or the time limit. Each decision of the
 `Strategy` (on a `Snapshot` of the world model) plays a joint table or only moves the head; the table's
-`net_displacement` goes to the localization as odometry; then the robot observes the field and the
-referee judges the ball. Two fidelities implement the hooks:
+`net_displacement` goes to the localization as odometry (or, with frames taken while it plays, its
+planned motion part by part, `Episode.odometry`); then the robot observes the field and the referee
+judges the ball. Two fidelities implement the hooks:
 
 - `runtime.sim.kinematic_episode`: the true pose moves by table displacements plus noise, the detections
   are synthetic (fast: thousands of simulated seconds per wall second);
@@ -212,6 +213,13 @@ class Episode:
         """One camera frame into the world model."""
         raise NotImplementedError
 
+    def odometry(self, primitive: Primitive) -> None:
+        """The played table's motion into the localization: its net displacement (a fidelity that fed
+        parts of it while the table played gives the rest)."""
+        self.world_model.localization.predict_displacement(
+            {"dx_m": primitive.dx_m, "dy_m": primitive.dy_m, "dyaw_rad": primitive.dyaw_rad}
+        )
+
     # -- the loop -------------------------------------------------------------------------------
 
     def snapshot(self) -> Snapshot:
@@ -243,9 +251,7 @@ class Episode:
                 primitive = self.primitives[decision.table]
                 tables += 1
                 ended = self.play(primitive, decision)
-                self.world_model.localization.predict_displacement(
-                    {"dx_m": primitive.dx_m, "dy_m": primitive.dy_m, "dyaw_rad": primitive.dyaw_rad}
-                )
+                self.odometry(primitive)
                 if primitive.kick_foot is not None:
                     kicks += 1
                     self.strategy.notify_kicked()

@@ -28,17 +28,24 @@ import numpy as np
 
 from runtime.backend import RobotState
 from runtime.errors import ConfigurationError
-from runtime.player import Player
+from runtime.player import CONTINUE_RAMP_S, Player
 from runtime.robot.model import Robot
 from runtime.robot.side import SIDES
 from runtime.sim.episode import STATIC_BALL, Episode, Outcome
-from runtime.sim.field_scene import build_field_scene, place_robot
+from runtime.sim.field_scene import build_field_scene, camera_pose_from_mujoco, place_robot
 from runtime.sim.mujoco_backend import MujocoSim
 from runtime.soccer.field import FieldDescription, RobotPose
 from runtime.soccer.localization import LocalizationParameters, ParticleFilter
-from runtime.soccer.perception import Observation, camera_pose_in_robot, observe_frame, robot_frame_of_soles
+from runtime.soccer.odometry import TableOdometry
+from runtime.soccer.perception import (
+    Observation,
+    camera_pose_in_robot,
+    express_in_robot,
+    observe_frame,
+    robot_frame_of_soles,
+)
 from runtime.soccer.strategy import Decision, Primitive, to_robot
-from runtime.soccer.vision import VisionConfig, build_detector
+from runtime.soccer.vision import CameraPose, VisionConfig, build_detector
 from runtime.soccer.world_model import WorldModel
 from runtime.table import JointTable
 
@@ -51,6 +58,12 @@ REFEREE_EVERY = 20
 """The referee looks at the ball every this many control periods."""
 PATH_EVERY = 100
 """The true robot pose and ball are kept every this many control periods (for recordings)."""
+INDEPENDENT_VIEW_S = 0.5
+"""Frames taken while walking count for the localization as one independent view per this time (each
+`frame_period / INDEPENDENT_VIEW_S` of one: `ParticleFilter.update`'s weight) [s]: in half a second
+the robot walks 10-15 cm and the head turns, so the lines it sees have moved across the image."""
+TRACK_PERIOD_S = 0.1
+"""The estimates are compared with the truth this often, frames or not (`tracking`) [s]."""
 VIDEO_PERIOD_S = 1.0
 """With `keep_frames`, the head camera is also rendered this often while tables play (for recordings)."""
 
@@ -74,7 +87,11 @@ class SimulatedEpisode(Episode):
             `initial_std_rad` its spread.
         role: "attacker" (Fig. 4) or "defender".
         keep_frames: keep every rendered `Frame` in `frames`, and a head-camera image every
-            `VIDEO_PERIOD_S` in `video` (for recordings; 0.25 MB per image).
+            `VIDEO_PERIOD_S` in `video` (for recordings; 0.25 MB per image). Frames taken while a
+            table plays are not kept (only their observations, in `walking_observations`).
+        frame_rate_hz: 0 to see only after every decision, standing; else also this often while the
+            tables play (vision while walking, docs/soccer.md), with the table's planned motion
+            between frames as odometry (`runtime.soccer.odometry`).
     """
 
     def __init__(
@@ -92,7 +109,10 @@ class SimulatedEpisode(Episode):
         particle_count: int = 300,
         role: Literal["attacker", "defender"] = "attacker",
         keep_frames: bool = False,
+        frame_rate_hz: float = 0.0,
     ):
+        if frame_rate_hz < 0.0 or not math.isfinite(frame_rate_hz):
+            raise ConfigurationError(f"expected a frame rate of 0 (off) or more [Hz], found {frame_rate_hz}")
         if "stand" not in tables:
             raise ConfigurationError("the tables need 'stand' (the standing table) for head motions")
         self.robot = robot
@@ -135,6 +155,24 @@ class SimulatedEpisode(Episode):
         self.path: list[tuple[float, float, float, float, float, float]] = []
         """The truth every `PATH_EVERY` periods: (time [s], x [m], y [m], yaw [rad]) of R and the
         ball's (x [m], y [m]) in F."""
+        self.tracking: list[tuple[float, float, float, float]] = []
+        """Every `TRACK_PERIOD_S`: (time [s], position error [m], |heading error| [rad], ball error [m],
+        NaN without a ball estimate) of the world model's estimates against the truth."""
+        self.walking_observations: list[Observation] = []
+        """With `frame_rate_hz`: what every frame taken while a table played gave."""
+        self.camera_rates_rad_s: list[float] = []
+        """The true angular speed of the left camera at every frame taken while a table played [rad/s]
+        (the motion blur a given exposure would cause: rate × exposure × focal length [px])."""
+        self.camera_pose_errors: list[tuple[float, float]] = []
+        """At every frame taken while a table played: (position [m], angle [rad]) of the left camera's
+        pose in R from the measured joints and IMU against MuJoCo's camera in the true R."""
+        self.frames_seen = 0
+        """Frames perceived, after decisions and while tables played."""
+        self.frame_period_s = 1.0 / frame_rate_hz if frame_rate_hz > 0.0 else math.inf
+        self._next_frame_s = self.frame_period_s
+        self._odometry: TableOdometry | None = None
+        self._ramp_rows = round(CONTINUE_RAMP_S / self.sim.period_s)
+        self._camera_site = model.site(CAMERA).id
         self._verdict: Outcome | None = None
 
     def close(self) -> None:
@@ -171,9 +209,68 @@ class SimulatedEpisode(Episode):
             )
         if self.keep_frames and state.time_s >= len(self.video) * VIDEO_PERIOD_S:
             self.video.append((state.time_s, self._render(CAMERA)))
+        if state.time_s >= len(self.tracking) * TRACK_PERIOD_S:
+            self._track(state.time_s)
+        if self._odometry is not None and state.time_s >= self._next_frame_s:
+            while self._next_frame_s <= state.time_s:
+                self._next_frame_s += self.frame_period_s
+            started = time.perf_counter()
+            self._frame_while_playing(k, state, self._odometry)
+            self._timed("frames while playing", started)
+
+    def _track(self, time_s: float) -> None:
+        """One `tracking` row: the estimates against the truth now."""
+        robot, ball = self.truth()
+        estimate = self.world_model.robot_pose
+        seen = self.world_model.ball()
+        self.tracking.append(
+            (
+                time_s,
+                math.hypot(estimate.x_m - robot.x_m, estimate.y_m - robot.y_m),
+                abs(math.remainder(estimate.yaw_rad - robot.yaw_rad, math.tau)),
+                math.nan if seen is None else float(np.hypot(*(np.asarray(seen.position_m) - ball))),
+            )
+        )
+
+    def _frame_while_playing(self, k: int, state: RobotState, odometry: TableOdometry) -> None:
+        """A frame at period k of a table: the table's planned motion since the last frame into the
+        localization, then both cameras at the measured joints and IMU of this instant."""
+        part = odometry.advance(k - self._ramp_rows)
+        if part.share > 0.0:
+            self.world_model.localization.predict(part.dx_m, part.dy_m, part.dyaw_rad, part.share)
+        velocity = np.zeros(6)
+        mujoco.mj_objectVelocity(
+            self.sim.model, self.sim.data, mujoco.mjtObj.mjOBJ_SITE, self._camera_site, velocity, 0
+        )
+        self.camera_rates_rad_s.append(float(np.linalg.norm(velocity[:3])))
+        self.camera_pose_errors.append(self._camera_pose_error(state))
+        _, observation = self._perceive(state, min(1.0, self.frame_period_s / INDEPENDENT_VIEW_S))
+        self.walking_observations.append(observation)
+
+    def _camera_pose_error(self, state: RobotState) -> tuple[float, float]:
+        """The measured left camera pose in R against the truth: position [m] and angle [rad] apart."""
+        data = self.sim.data
+        origin, yaw = robot_frame_of_soles(
+            data.site_xpos[self._soles], data.site_xmat[self._soles].reshape(2, 3, 3)
+        )
+        truth = express_in_robot(camera_pose_from_mujoco(self.sim.model, data, CAMERA), origin, yaw)
+        measured = self._camera_pose(state, CAMERA)
+        relative = measured.rotation_camera_to_world.T @ truth.rotation_camera_to_world
+        angle = math.acos(float(np.clip((np.trace(relative) - 1.0) / 2.0, -1.0, 1.0)))
+        return float(np.linalg.norm(measured.position_m - truth.position_m)), angle
+
+    def odometry(self, primitive: Primitive) -> None:
+        if self._odometry is None:  # no frames while it played: its net displacement at once
+            super().odometry(primitive)
+            return
+        part = self._odometry.rest()
+        self._odometry = None
+        if part.share > 0.0:
+            self.world_model.localization.predict(part.dx_m, part.dy_m, part.dyaw_rad, part.share)
 
     def _run(self, table: JointTable, decision: Decision, duration_s: float | None = None) -> Outcome | None:
         targets = dict(zip(self.head_joints, (decision.head_yaw_rad, decision.head_pitch_rad), strict=True))
+        self._odometry = TableOdometry(table) if math.isfinite(self.frame_period_s) else None
         result = self.player.play(
             [table], duration_s, each_period=self._watch, start=self.state, joint_targets_rad=targets
         )
@@ -200,24 +297,53 @@ class SimulatedEpisode(Episode):
 
     # -- seeing ---------------------------------------------------------------------------------
 
+    def _camera_pose(self, state: RobotState, camera: str) -> CameraPose:
+        """A head camera's pose in R from the measured joints and IMU of `state`."""
+        return camera_pose_in_robot(self.robot, state.q_rad, state.quat_torso_to_world_wxyz, camera)
+
     def _render(self, camera: str) -> np.ndarray:
         """The current frame of one head camera (8-bit RGB, a copy)."""
         self.renderer.update_scene(self.sim.data, camera=camera)
         return self.renderer.render().copy()
 
     def observe(self) -> None:
-        state = self.state
+        image, observation = self._perceive(self.state)
+        if self.keep_frames:
+            self.frames.append(Frame(image, observation, self.world_model.localization.particles.copy()))
+
+    def _perceive(self, state: RobotState, evidence_weight: float = 1.0) -> tuple[np.ndarray, Observation]:
+        """Both head cameras now, with their poses from the measured joints and IMU of `state`, into the
+        world model (its lines and posts with `evidence_weight`, `observe_frame`); every detected ball
+        is logged against the truth. Returns the left image and the observation."""
         self.world_model.update_state(state)
         started = time.perf_counter()
-        image, second_image = (self._render(camera) for camera in (CAMERA, SECOND_CAMERA))
+        image = self._render(CAMERA)
         self._timed("render", started)
-        pose, second_pose = (
-            camera_pose_in_robot(self.robot, state.q_rad, state.quat_torso_to_world_wxyz, camera)
-            for camera in (CAMERA, SECOND_CAMERA)
-        )
+
+        second_render_s = 0.0
+
+        def second_camera() -> tuple[np.ndarray, CameraPose]:
+            nonlocal second_render_s
+            started = time.perf_counter()
+            second_image = self._render(SECOND_CAMERA)
+            second_render_s = time.perf_counter() - started
+            return second_image, self._camera_pose(state, SECOND_CAMERA)
+
+        started = time.perf_counter()
         observation = observe_frame(
-            self.world_model, self.detector, image, pose, state.time_s, (second_image, second_pose)
+            self.world_model,
+            self.detector,
+            image,
+            self._camera_pose(state, CAMERA),
+            state.time_s,
+            second_camera,
+            evidence_weight,
         )
+        self.wall_s["render"] += second_render_s
+        self.wall_s["vision"] = (
+            self.wall_s.get("vision", 0.0) + time.perf_counter() - started - second_render_s
+        )
+        self.frames_seen += 1
         ball = observation.detections.ball
         if ball is not None:
             robot, ball_xy = self.truth()
@@ -225,5 +351,4 @@ class SimulatedEpisode(Episode):
             seen_r = ball.position_on_ground_m[:2]
             error_m = float(np.hypot(*(seen_r - truth_r)))
             self.ball_detections.append((float(np.hypot(*truth_r)), error_m, observation.ball_used))
-        if self.keep_frames:
-            self.frames.append(Frame(image, observation, self.world_model.localization.particles.copy()))
+        return image, observation

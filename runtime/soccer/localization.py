@@ -13,7 +13,8 @@ from the legs): its line points and goal posts then come out in R, which is what
 
 Motion (`predict`, `predict_table`): every particle moves by the odometry (dx, dy, dyaw) in its own
 frame, with Gaussian noise whose spread is proportional to the motion (`MotionNoise`). A joint table's
-odometry is its metadata's `net_displacement` (docs/joint-tables.md); partial motions go to `predict`.
+odometry is its metadata's `net_displacement` (docs/joint-tables.md); partial motions go to `predict`
+(`runtime.soccer.odometry`: the table's planned motion between frames taken while it plays).
 
 Vision (`update`):
 - line points: each white-line point (x, y) in R is put into F by every particle's pose and scored by
@@ -317,13 +318,20 @@ class ParticleFilter:
     # ------------------------------------------------------------------------------------------
     # Motion
 
-    def predict(self, dx_m: float, dy_m: float, dyaw_rad: float) -> None:
+    def predict(self, dx_m: float, dy_m: float, dyaw_rad: float, share: float = 1.0) -> None:
         """Move every particle by odometry (dx, dy) [m] and dyaw [rad] in its own robot frame R (the
-        displacement of the motion's end in its start frame), with noise proportional to it."""
+        displacement of the motion's end in its start frame), with noise proportional to it. A part of
+        a longer motion (a table) that is its `share` (0..1] has its noise scaled by 1/√share, so that
+        the parts' variances add up to the whole motion's (`runtime.soccer.odometry`)."""
+        if not 0.0 < share <= 1.0:
+            raise ValueError(f"expected a share of a motion in (0, 1], found {share}")
         motion = self.parameters.motion
         translation = math.hypot(dx_m, dy_m)
-        sigma_t = motion.translation_per_m * translation + motion.translation_per_rad * abs(dyaw_rad)
-        sigma_r = motion.rotation_per_rad * abs(dyaw_rad) + motion.rotation_per_m * translation
+        scale = 1.0 / math.sqrt(share)
+        sigma_t = scale * (
+            motion.translation_per_m * translation + motion.translation_per_rad * abs(dyaw_rad)
+        )
+        sigma_r = scale * (motion.rotation_per_rad * abs(dyaw_rad) + motion.rotation_per_m * translation)
         n = len(self.particles)
         noise = self.rng.normal(size=(3, n // 2 if self.symmetric else n))
         if self.symmetric:  # mirrored particles move alike and stay mirrored
@@ -412,9 +420,17 @@ class ParticleFilter:
         self,
         line_points_xy_in_robot_m: np.ndarray | None = None,
         posts: Sequence[PostObservation] = (),
+        weight: float = 1.0,
     ) -> None:
         """Weigh the particles by one frame's line points (M, 2) in R and goal posts; resample when the
-        effective sample size is low. No-op without measurements."""
+        effective sample size is low. No-op without measurements.
+
+        `weight` in (0, 1] tempers the frame's log-likelihood: frames taken in quick succession see
+        nearly the same lines from nearly the same place, so their errors are not independent; one of
+        `1 / weight` such frames counts as `weight` of an independent view (the likelihood averages of
+        the augmented MCL move by `weight` of their rates, so they keep their time constants)."""
+        if not 0.0 < weight <= 1.0:
+            raise ValueError(f"expected a measurement weight in (0, 1], found {weight}")
         points = (
             np.zeros((0, 2))
             if line_points_xy_in_robot_m is None
@@ -425,17 +441,17 @@ class ParticleFilter:
         if posts and self.symmetric:
             self.symmetric = False
         self._last_ranged_posts = [post for post in posts if post.distance_m is not None]
-        log_likelihood = self.line_log_likelihood(points) + self.post_log_likelihood(posts)
+        log_likelihood = weight * (self.line_log_likelihood(points) + self.post_log_likelihood(posts))
         # average likelihood per measurement (scale-free) for the augmented-MCL random share
         measurements = min(float(len(points)), self.parameters.effective_line_points) + len(posts)
-        per_measurement = np.exp(log_likelihood / max(measurements, 1.0))
+        per_measurement = np.exp(log_likelihood / (weight * max(measurements, 1.0)))
         average = float(np.sum(self.weights * per_measurement))
         p = self.parameters
         if self._likelihood_slow == 0.0:
             self._likelihood_slow = self._likelihood_fast = average
         else:
-            self._likelihood_slow += p.likelihood_rate_slow * (average - self._likelihood_slow)
-            self._likelihood_fast += p.likelihood_rate_fast * (average - self._likelihood_fast)
+            self._likelihood_slow += weight * p.likelihood_rate_slow * (average - self._likelihood_slow)
+            self._likelihood_fast += weight * p.likelihood_rate_fast * (average - self._likelihood_fast)
         log_weights = np.log(np.maximum(self.weights, 1e-300)) + log_likelihood
         log_weights -= np.max(log_weights)
         weights = np.exp(log_weights)

@@ -2,8 +2,9 @@
 
 The camera pose the detector needs is expressed in the robot's ground frame R, from what the robot
 itself measures: the joint angles (leg and head forward kinematics) and the IMU's roll and pitch. R is
-the midpoint of the two soles on the ground, x along their mean heading; both feet must be on the
-floor (the robot observes between tables, standing). Nothing of where the robot is on the field enters.
+midway between the two soles, on the ground under the lower one, x along their mean heading; so it
+holds while a foot swings, as long as the other is flat on the floor (frames taken while a table
+plays, `runtime.sim.simulated_episode`). Nothing of where the robot is on the field enters.
 
 Frames and units: R as `runtime.soccer.localization`; lengths [m], angles [rad], times [s].
 """
@@ -11,6 +12,7 @@ Frames and units: R as `runtime.soccer.localization`; lengths [m], angles [rad],
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -30,12 +32,23 @@ IN_VIEW_RANGE_M = 4.0
 """Up to this range the detector finds a ball in view reliably (tests/runtime/test_vision.py) [m]."""
 
 
+def robot_frames_of_soles(positions_m: np.ndarray, rotations: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """R from the left and right sole frames, both in one world frame (positions (..., 2, 3) [m],
+    rotations (..., 2, 3, 3) sole → world): its origin (..., 3), midway between the soles and at the
+    height of the lower one (the foot on the ground while the other swings) [m], and its heading (...),
+    that of their summed x axes [rad]."""
+    positions, rotations = np.asarray(positions_m, dtype=float), np.asarray(rotations, dtype=float)
+    heading = rotations[..., 0, :, 0] + rotations[..., 1, :, 0]
+    origin = 0.5 * (positions[..., 0, :] + positions[..., 1, :])
+    origin[..., 2] = np.minimum(positions[..., 0, 2], positions[..., 1, 2])
+    return origin, np.arctan2(heading[..., 1], heading[..., 0])
+
+
 def robot_frame_of_soles(positions_m: np.ndarray, rotations: np.ndarray) -> tuple[np.ndarray, float]:
-    """R from the left and right sole frames, both in one world frame (positions (2, 3) [m], rotations
-    (2, 3, 3) sole → world): its origin, the midpoint of the soles [m], and its heading, that of their
-    summed x axes [rad]."""
-    heading = rotations[0][:, 0] + rotations[1][:, 0]
-    return 0.5 * (positions_m[0] + positions_m[1]), math.atan2(heading[1], heading[0])
+    """`robot_frames_of_soles` of one pair of soles (positions (2, 3), rotations (2, 3, 3)): the origin
+    [m] and the heading [rad]."""
+    origin, yaw = robot_frames_of_soles(positions_m, rotations)
+    return origin, float(yaw)
 
 
 def express_in_robot(pose_in_world: CameraPose, origin_m: np.ndarray, yaw_rad: float) -> CameraPose:
@@ -86,29 +99,33 @@ def observe_frame(
     image_rgb: np.ndarray,
     camera_pose: CameraPose,
     time_s: float,
-    second_camera: tuple[np.ndarray, CameraPose] | None = None,
+    second_camera: Callable[[], tuple[np.ndarray, CameraPose]] | None = None,
+    evidence_weight: float = 1.0,
 ) -> Observation:
     """Detect ball, posts and line points in `image_rgb` (camera at `camera_pose` in R); weigh the
     particles by the lines and posts, then put a seen ball into F with the updated pose estimate, if its
-    distances agree (`size_agrees_with_ground`; and, when `second_camera` (its frame and pose in R) sees the ball
-    too, its stereo distance: `runtime.soccer.vision.stereo`). A ball not seen at all where the
+    distances agree (`size_agrees_with_ground`; and, when the other camera of the stereo pair sees the
+    ball too, its stereo distance: `runtime.soccer.vision.stereo`). `second_camera` gives that camera's
+    frame of the same instant and its pose in R; it is called only when the first camera sees a ball. A ball not seen at all where the
     estimate puts it in plain view is forgotten (`WorldModel.missed_ball`); otherwise the ball filter
     only advances to `time_s`. A ball only one camera sees (near an image border) is judged by the
-    first camera's two distances alone."""
+    first camera's two distances alone. `evidence_weight` is what the frame's lines and posts count
+    for in the localization (`ParticleFilter.update`: below 1 for frames in quick succession)."""
     found = detector.detect(image_rgb, camera_pose)
     rotation = camera_pose.rotation_camera_to_world
     camera_yaw = math.atan2(rotation[1, 0], rotation[0, 0])
     points = found.line_points.points_on_ground_m[:, :2]
     world_model.localization.update(
-        points if len(points) else None, post_observations(found.posts, camera_yaw)
+        points if len(points) else None, post_observations(found.posts, camera_yaw), evidence_weight
     )
     ball = found.ball
     used = ball is not None and size_agrees_with_ground(ball, camera_pose)
     stereo = None
     if ball is not None and second_camera is not None:
-        other = detector.detect_ball(*second_camera)
+        second_image, second_pose = second_camera()
+        other = detector.detect_ball(second_image, second_pose)
         if other is not None:
-            stereo = stereo_ball(ball, camera_pose, other, second_camera[1])
+            stereo = stereo_ball(ball, camera_pose, other, second_pose)
             used = used and stereo_agrees(ball.distance_m, stereo, detector.camera.fx)
     if ball is not None and used:
         world_model.observe_ball(ball.position_on_ground_m[:2], time_s)

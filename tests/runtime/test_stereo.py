@@ -230,7 +230,7 @@ def test_perception_refuses_what_the_cameras_disagree_on(
     assert mono.ball_used  # the size and the ground-plane distance agree in both cases
     world = WorldModel(pf, 0, 1)
     observation = observe_frame(
-        world, detector, frames["rgb"][k], left, 1.0, second_camera=(frames[f"{RIGHT}_rgb"][k], right)
+        world, detector, frames["rgb"][k], left, 1.0, second_camera=lambda: (frames[f"{RIGHT}_rgb"][k], right)
     )
     assert observation.stereo is not None
     assert observation.ball_used == expect_used
