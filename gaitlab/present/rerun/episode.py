@@ -15,7 +15,9 @@ the data keep F's coordinates):
     camera/image                   the head camera: every processed frame (320×240) and one a second between
     camera/image/ball, /posts, /line_points   what the detector found in a processed frame [px]
     strategy/decisions             the chosen table (or head motion), the state and why
-    plots/pose_error_m, plots/ball_error_m     estimate − truth [m]
+    plots/pose_error_m, plots/ball_error_m     estimate − truth after each decision [m]
+    plots/every_0.1s/pose_error_m, /ball_error_m   the same every 0.1 s, tables playing or not (with
+                                   `--frame-rate` the estimates follow the robot through the tables)
 """
 
 from __future__ import annotations
@@ -77,6 +79,7 @@ def record_episode(episode: SimulatedEpisode, result: EpisodeResult, out: Path) 
     for frame in episode.frames:
         _log_frame(rec, episode, frame)
     _log_steps(rec, episode, result)
+    _log_tracking(rec, episode)
     close_recording(rec, False)
     return out
 
@@ -283,3 +286,24 @@ def _log_steps(rec: rr.RecordingStream, episode: SimulatedEpisode, result: Episo
             )
     rec.set_time(TIMELINE, duration=result.time_s)
     rec.log("strategy/decisions", rr.TextLog(f"episode over: {result.outcome} at {result.time_s:.0f} s"))
+
+
+def _log_tracking(rec: rr.RecordingStream, episode: SimulatedEpisode) -> None:
+    """The estimates against the truth every 0.1 s (`SimulatedEpisode.tracking`)."""
+    import rerun as rr
+
+    series = (
+        ("pose_error_m", "robot position error, every 0.1 s", 1),
+        ("ball_error_m", "ball error, every 0.1 s", 3),
+    )
+    for name, label, _ in series:
+        rec.log(f"plots/every_0.1s/{name}", rr.SeriesLines(names=[label]), static=True)
+    rows = np.array(episode.tracking, dtype=float).reshape(-1, 4)
+    for name, _, column in series:
+        known = np.isfinite(rows[:, column])
+        if known.any():
+            rec.send_columns(
+                f"plots/every_0.1s/{name}",
+                indexes=[rr.TimeColumn(TIMELINE, duration=rows[known, 0])],
+                columns=rr.Scalars.columns(scalars=rows[known, column]),
+            )
