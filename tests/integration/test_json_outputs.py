@@ -101,6 +101,8 @@ def test_schema_output_is_strict_json(tmp_path: Path) -> None:
         ["demo", "--duration", "inf"],
         ["episodes", "--time-limit", "inf"],
         ["episodes", "--pose-error", "0", "nan", "0"],
+        ["episodes", "--frame-rate", "inf"],
+        ["episodes", "--frame-rate=-10"],
     ],
     ids=lambda a: " ".join(a[:1] + a[-2:]).replace(str(STAND), "stand"),
 )
