@@ -15,7 +15,14 @@ from runtime.robot.model import Robot
 from runtime.soccer.field import RobotPose, load_field
 from runtime.soccer.localization import ParticleFilter
 from runtime.soccer.perception import express_in_robot, observe_frame, size_agrees_with_ground
-from runtime.soccer.vision import CameraModel, CameraPose, Detector, build_detector, load_vision_config
+from runtime.soccer.vision import (
+    BallDetection,
+    CameraModel,
+    CameraPose,
+    Detector,
+    build_detector,
+    load_vision_config,
+)
 from runtime.soccer.vision.stereo import (
     STEREO_DISPARITY_TOLERANCE_PX,
     STEREO_RELATIVE_TOLERANCE,
@@ -77,6 +84,20 @@ def _poses(frames: dict[str, Any], k: int) -> tuple[CameraPose, CameraPose]:
     )
 
 
+def _of_kind(frames: dict[str, Any], kind: str) -> list[int]:
+    return [k for k, case in enumerate(frames["cases"]) if case["kind"] == kind]
+
+
+def _balls(
+    frames: dict[str, Any], detector: Detector, k: int
+) -> tuple[tuple[CameraPose, BallDetection | None], tuple[CameraPose, BallDetection | None]]:
+    """Frame k's camera poses (left, right) with the ball each camera's frame shows (or None)."""
+    poses = _poses(frames, k)
+    images = (frames["rgb"][k], frames[f"{RIGHT}_rgb"][k])
+    left, right = (detector.detect_ball(image, pose) for image, pose in zip(images, poses, strict=True))
+    return (poses[0], left), (poses[1], right)
+
+
 # ----------------------------------------------------------------------------------------------
 # Closed form
 
@@ -127,12 +148,8 @@ def test_the_tolerance_allows_the_disparity_error_it_names() -> None:
 
 def test_stereo_distance_against_mujoco(frames: dict[str, Any], detector: Detector) -> None:
     rows = []
-    for k, case in enumerate(frames["cases"]):
-        if case["kind"] != "ball":
-            continue
-        left_pose, right_pose = _poses(frames, k)
-        left = detector.detect_ball(frames["rgb"][k], left_pose)
-        right = detector.detect_ball(frames[f"{RIGHT}_rgb"][k], right_pose)
+    for k in _of_kind(frames, "ball"):
+        (left_pose, left), (right_pose, right) = _balls(frames, detector, k)
         assert left is not None and right is not None, f"frame {k}: the ball in one camera only"
         stereo = stereo_ball(left, left_pose, right, right_pose)
         assert stereo is not None
@@ -174,12 +191,8 @@ def test_a_ball_half_behind_a_post_is_refused(frames: dict[str, Any], detector: 
     refused_wrong = caught_by_stereo_only = 0
     print("\nball behind the post: visible share, size and stereo distance errors")
     print(" offset  visible L  visible R  size err  stereo err  stereo agrees  size agrees with ground")
-    for k, case in enumerate(frames["cases"]):
-        if case["kind"] != "post":
-            continue
-        left_pose, right_pose = _poses(frames, k)
-        left = detector.detect_ball(frames["rgb"][k], left_pose)
-        right = detector.detect_ball(frames[f"{RIGHT}_rgb"][k], right_pose)
+    for k in _of_kind(frames, "post"):
+        (left_pose, left), (right_pose, right) = _balls(frames, detector, k)
         offset = POST_OFFSETS_DEG[k - _case_index(frames, POST_OFFSETS_DEG[0])]
         if left is None or right is None:
             print(f"{offset:6.1f}  hidden from {'left' if left is None else 'right'}")
