@@ -184,6 +184,8 @@ class Episode:
         )
         self.world_model = world_model
         self.steps: list[EpisodeStep] = []
+        self.tables_played = 0
+        self.kicks_played = 0
         self.wall_s: dict[str, float] = {"strategy": 0.0, "tables": 0.0, "observe": 0.0}
         """Wall time spent per part of the loop [s]; a fidelity may add its own parts."""
 
@@ -233,38 +235,57 @@ class Episode:
 
     def run(self, time_limit_s: float = 900.0, max_decisions: int = 1000) -> EpisodeResult:
         """Decide and act until a goal, an own goal, a fall, the time limit or `max_decisions`."""
-        tables = kicks = 0
         outcome: Outcome = "time_out"
-        started = time.perf_counter()
-        self.observe()
-        self._timed("observe", started)
+        self.start()
         for _ in range(max_decisions):
             if self.time_s >= time_limit_s:
                 break
-            started_s, started = self.time_s, time.perf_counter()
-            decision = self.strategy.decide(self.snapshot())
-            self._timed("strategy", started)
-            started = time.perf_counter()
-            if decision.table is None:
-                ended = self.look(decision)
-            else:
-                primitive = self.primitives[decision.table]
-                tables += 1
-                ended = self.play(primitive, decision)
-                self.odometry(primitive)
-                if primitive.kick_foot is not None:
-                    kicks += 1
-                    self.strategy.notify_kicked()
-            self._timed("tables", started)
-            if ended is None:
-                started = time.perf_counter()
-                self.observe()
-                self._timed("observe", started)
-            self._record(started_s, decision)
+            ended = self.step()
             if ended is not None:
                 outcome = ended
                 break
-        return EpisodeResult(outcome, self.time_s, tables, kicks, list(self.steps), self.truth()[1].copy())
+        return self.result(outcome)
+
+    def start(self) -> None:
+        """The first look at the field, before the first decision."""
+        started = time.perf_counter()
+        self.observe()
+        self._timed("observe", started)
+
+    def step(self) -> Outcome | None:
+        """One decision: decide, act, observe; the outcome if it ended the episode."""
+        started_s, started = self.time_s, time.perf_counter()
+        decision = self.strategy.decide(self.snapshot())
+        self._timed("strategy", started)
+        started = time.perf_counter()
+        if decision.table is None:
+            ended = self.look(decision)
+        else:
+            primitive = self.primitives[decision.table]
+            self.tables_played += 1
+            ended = self.play(primitive, decision)
+            self.odometry(primitive)
+            if primitive.kick_foot is not None:
+                self.kicks_played += 1
+                self.strategy.notify_kicked()
+        self._timed("tables", started)
+        if ended is None:
+            started = time.perf_counter()
+            self.observe()
+            self._timed("observe", started)
+        self._record(started_s, decision)
+        return ended
+
+    def result(self, outcome: Outcome) -> EpisodeResult:
+        """The episode so far, ended with `outcome`."""
+        return EpisodeResult(
+            outcome,
+            self.time_s,
+            self.tables_played,
+            self.kicks_played,
+            list(self.steps),
+            self.truth()[1].copy(),
+        )
 
     def _record(self, started_s: float, decision: Decision) -> None:
         robot, ball = self.truth()

@@ -17,13 +17,15 @@ Frames and units: field frame F (`runtime.soccer.field`); lengths [m], angles [r
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
+from runtime.errors import ConfigurationError
 from runtime.maths.angles import wrap_angle
 from runtime.soccer.field import RobotPose
+from runtime.soccer.strategy import Primitive
 from runtime.soccer.team_message import Role
 from runtime.soccer.world_model import WorldModel
 
@@ -40,6 +42,24 @@ class TeamPlayParameters:
     """The approach point lies this far behind the ball, away from the goal (as the attacker's)."""
     hysteresis_s: float = 1.0
     """The attacker keeps its role unless another robot reaches the ball this much sooner."""
+
+    @classmethod
+    def of_primitives(cls, primitives: Sequence[Primitive], hysteresis_s: float = 1.0) -> TeamPlayParameters:
+        """The speeds of the fastest forward walk and the fastest point turn among `primitives`
+        (displacement over duration), with `hysteresis_s`."""
+        walks = [
+            p.dx_m / p.duration_s
+            for p in primitives
+            if p.kick_foot is None and p.dx_m > 0 and abs(p.dyaw_rad) < 1e-3
+        ]
+        turns = [
+            abs(p.dyaw_rad) / p.duration_s
+            for p in primitives
+            if p.kick_foot is None and p.translation_m < 1e-3 and abs(p.dyaw_rad) > 1e-3
+        ]
+        if not walks or not turns:
+            raise ConfigurationError("team play needs a forward walk and a point turn among the primitives")
+        return cls(walk_speed_m_s=max(walks), turn_speed_rad_s=max(turns), hysteresis_s=hysteresis_s)
 
 
 def time_to_ball_s(
