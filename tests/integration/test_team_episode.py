@@ -1,6 +1,7 @@
 """Two kinematic robots of one team and one ball (runtime/sim/team_episode.py): team messages over
-loopback UDP, roles by time to the ball. Compared with the first robot alone from the same starts; the
-figures are printed (the team does not yet score as often as one robot: docs/soccer.md)."""
+loopback UDP, roles by time to the ball. Compared with the first robot alone from the same starts, with
+the strategy's tables (the dynamic gaits: short tables, so the once-per-decision messages stay fresh);
+with the slow static tables the team does worse than one robot (docs/soccer.md)."""
 
 from __future__ import annotations
 
@@ -9,14 +10,15 @@ from pathlib import Path
 
 import numpy as np
 
-from gaitlab.episodes import DEFAULT_GAITS
-from runtime.sim.episode import load_primitives
+from gaitlab.episodes import find_tables
 from runtime.sim.kinematic_episode import run_kinematic_episode
 from runtime.sim.team_episode import KinematicTeamEpisode
 from runtime.soccer.field import RobotPose, load_field
+from runtime.soccer.strategy import Primitive
 from runtime.soccer.team_message import Role
+from runtime.table import read_table
 
-EPISODES = 6
+EPISODES = 12
 TIME_LIMIT_S = 1500.0
 
 
@@ -24,9 +26,13 @@ def _pose(rng: np.random.Generator) -> RobotPose:
     return RobotPose(rng.uniform(-4.0, 4.0), rng.uniform(-2.7, 2.7), rng.uniform(-math.pi, math.pi))
 
 
-def test_two_robots_share_the_ball_and_split_the_roles(exported_tables: Path) -> None:
+def test_two_robots_score_at_least_as_often_as_one(soccer_tables: Path) -> None:
     field = load_field("robocup_2012_adult")
-    primitives = load_primitives(exported_tables, list(DEFAULT_GAITS))
+    primitives = [
+        Primitive.from_metadata(name, read_table(path).metadata)
+        for name, path in find_tables(soccer_tables).items()
+        if name != "stand"
+    ]
     rng = np.random.default_rng(1)
     single, team = [], []
     for seed in range(EPISODES):
@@ -50,4 +56,6 @@ def test_two_robots_share_the_ball_and_split_the_roles(exported_tables: Path) ->
         f"alone: {len(scored_alone)} of {EPISODES}, median {np.median(scored_alone):.0f} s; "
         f"team: {len(scored_team)} of {EPISODES}, median {np.median(scored_team) if scored_team else math.nan:.0f} s"
     )
-    assert scored_team, "the team never scored"
+    # the issue's bar for two robots: as many goals as one robot, and faster (median time to goal)
+    assert len(scored_team) >= len(scored_alone)
+    assert np.median(scored_team) <= np.median(scored_alone)
