@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from runtime.backend import Backend
+from runtime.balance.loop import BalanceLoop
 from runtime.joint_control import GravitySource
 from runtime.player import GroundTruth, PlaybackResult, Player
 from runtime.robot.model import Robot
@@ -29,9 +30,13 @@ def play_on(
     duration_s: float | None,
     gravity: GravitySource = GravitySource.TABLE,
     ground_truth: GroundTruth | None = None,
+    stabilizer: bool = False,
 ) -> PlaybackResult:
-    """Play on any backend; `ground_truth()` (a simulation's) gives the base and sole positions."""
-    return Player(robot, backend, gravity).play(tables, duration_s, ground_truth=ground_truth)
+    """Play on any backend; `ground_truth()` (a simulation's) gives the base and sole positions;
+    `stabilizer` closes the balance loop (robot.yaml's `stabilizer` section; the tables must carry
+    the inverse-dynamics feed-forward)."""
+    balance = BalanceLoop.of(robot) if stabilizer else None
+    return Player(robot, backend, gravity, balance).play(tables, duration_s, ground_truth=ground_truth)
 
 
 def format_result(result: PlaybackResult, tables: list[JointTable]) -> str:
@@ -58,6 +63,8 @@ def format_result(result: PlaybackResult, tables: list[JointTable]) -> str:
     if result.max_slip_m is not None:
         lines.append(f"  foot slip          {1000 * result.max_slip_m:.1f} mm worst per contact")
     lines.append(f"  falls              {'FELL' if result.fell else 'none'}")
+    for warning in result.balance_warnings:
+        lines.append(f"  stabilizer         {warning}")
     for event in result.safety_events:
         lines.append(f"  safety             {event.state.value} at t = {event.time_s:.3f} s: {event.detail}")
     return "\n".join(lines)

@@ -18,6 +18,7 @@ import numpy as np
 from controllers.guard import GuardStatus
 from controllers.pd import pd_torque
 from runtime.backend import Backend, CommandMode, JointCommand, RobotState
+from runtime.balance.loop import FEEDFORWARD_COLUMN, BalanceLoop
 from runtime.joint_control import GravitySource, gravity_compensation, safety_guard
 from runtime.maths.profile import cosine_profile
 from runtime.maths.rotations import tilt_of_quat_wxyz, yaw_of_quat_wxyz
@@ -46,6 +47,8 @@ class Reference:
     q_rad: np.ndarray
     qd_rad_s: np.ndarray
     tau_gravity_Nm: np.ndarray
+    """The table's feed-forward: its inverse dynamics `tau_feedforward_Nm` where it has them (format
+    version 2), else its static gravity torque `tau_gravity_Nm`."""
     contact: np.ndarray
     """(n, 2) planned contact of the left and right foot."""
     table_index: np.ndarray
@@ -63,7 +66,7 @@ class Reference:
         delta = first["q_desired_rad"][0] - q_start_rad
         parts_q = [q_start_rad + shape[:, None] * delta]
         parts_qd = [rate[:, None] * delta]
-        parts_tau = [np.repeat(first["tau_gravity_Nm"][:1], ramp_rows, axis=0)]
+        parts_tau = [np.repeat(_feedforward(first)[:1], ramp_rows, axis=0)]
         parts_contact = [np.ones((ramp_rows, 2), dtype=bool)]
         parts_index = [np.full(ramp_rows, -1)]
         for index, table in enumerate(tables):
@@ -71,7 +74,7 @@ class Reference:
             arrays = table.arrays
             parts_q.append(arrays["q_desired_rad"][rows])
             parts_qd.append(arrays["qd_desired_rad_s"][rows])
-            parts_tau.append(arrays["tau_gravity_Nm"][rows])
+            parts_tau.append(_feedforward(arrays)[rows])
             parts_contact.append(np.column_stack([arrays["contact_left"], arrays["contact_right"]])[rows])
             parts_index.append(np.full(len(arrays["time_s"][rows]), index))
         return cls(
@@ -100,6 +103,10 @@ class Reference:
             qd[:rows, joint] = rate * delta
             q[rows:, joint], qd[rows:, joint] = target, 0.0
         return Reference(q, qd, self.tau_gravity_Nm, self.contact, self.table_index, self.ramp_rows)
+
+
+def _feedforward(arrays: Mapping[str, np.ndarray]) -> np.ndarray:
+    return arrays[FEEDFORWARD_COLUMN] if FEEDFORWARD_COLUMN in arrays else arrays["tau_gravity_Nm"]
 
 
 @dataclass
@@ -160,6 +167,8 @@ class PlaybackResult:
     reference: Reference
     last_state: RobotState
     """The newest state when the run ended: where a following run starts (`Player.play(start=...)`)."""
+    balance_warnings: tuple[str, ...] = ()
+    """The stabilizer's latched warnings (a sensor fault that turned it off)."""
 
     @property
     def distance_m(self) -> float | None:
@@ -178,17 +187,29 @@ class _Buffers:
     pd: np.ndarray
     zero: np.ndarray
     online: np.ndarray
+    target: np.ndarray
+    """The row's q_d as the balance loop corrected it [rad]."""
+    feedforward: np.ndarray
+    """The row's feed-forward as the balance loop corrected it [N·m]."""
 
     @classmethod
     def of(cls, nq: int) -> _Buffers:
-        return cls(np.zeros(nq), np.zeros(nq), np.zeros(nq), np.zeros(nq))
+        return cls(*(np.zeros(nq) for _ in range(6)))
 
 
 class Player:
     """Runs tables on a backend with PD + gravity compensation, guarded and supervised."""
 
-    def __init__(self, robot: Robot, backend: Backend, gravity: GravitySource = GravitySource.TABLE):
+    def __init__(
+        self,
+        robot: Robot,
+        backend: Backend,
+        gravity: GravitySource = GravitySource.TABLE,
+        balance: BalanceLoop | None = None,
+    ):
         self.robot = robot
+        self.balance = balance
+        """The stabilizer (`runtime.balance`): corrects each row and sets the gains; None plays open loop."""
         self.backend = backend
         self.gravity = gravity
         self.gravity_compensation = gravity_compensation(robot) if gravity is GravitySource.ONLINE else None
@@ -205,6 +226,7 @@ class Player:
         each_period: Callable[[int, RobotState], None] | None = None,
         start: RobotState | None = None,
         joint_targets_rad: Mapping[int, float] | None = None,
+        stop_when_safe: bool = False,
     ) -> PlaybackResult:
         """Play `tables` in order (validated and joined by the caller). `ground_truth()` returns
         (base position, (2, 3) sole positions); `each_period(k, state)` runs before every command (test disturbances, a referee watching the ball).
@@ -215,6 +237,8 @@ class Player:
         tables do not move, the head, to targets over `JOINT_MOVE_S`."""
         period = self.backend.period_s
         state, reference = self._start(tables, start, joint_targets_rad)
+        if self.balance is not None:
+            self.balance.start(tables, reference.ramp_rows, state)
         n = (
             len(reference.q_rad)
             if duration_s is None
@@ -227,6 +251,9 @@ class Player:
         missed = 0
         started = time.perf_counter()
         for k in range(n):
+            if stop_when_safe and supervisor.damping:
+                n = k
+                break
             now = last.time_s + missed * period
             if ground_truth is not None and k % GROUND_TRUTH_EVERY == 0:
                 base, soles = ground_truth()
@@ -286,20 +313,19 @@ class Player:
         if supervisor.damping:
             return CommandMode.DAMPING, gravity
         try:
-            pd_torque(
-                reference.q_rad[k],
-                reference.qd_rad_s[k],
-                last.q_rad,
-                last.qd_rad_s,
-                self.kp,
-                self.kd,
-                out=buffers.pd,
-            )
+            target, kp, kd = reference.q_rad[k], self.kp, self.kd
             if self.gravity_compensation is not None:
-                gravity = self.gravity_compensation.torque_Nm(reference.q_rad[k], out=buffers.online)
+                gravity = self.gravity_compensation.torque_Nm(target, out=buffers.online)
+            balance = self.balance
+            if balance is not None:
+                buffers.target[:] = target
+                buffers.feedforward[:] = gravity
+                balance.tick(k, last, buffers.target, reference.qd_rad_s[k], buffers.feedforward)
+                target, gravity, kp, kd = buffers.target, buffers.feedforward, balance.kp, balance.kd
+            pd_torque(target, reference.qd_rad_s[k], last.q_rad, last.qd_rad_s, kp, kd, out=buffers.pd)
             torque = buffers.torque
             np.add(buffers.pd, gravity, out=torque)
-            result = self.guard.apply(reference.q_rad[k], last.q_rad, torque, torque, last.qd_rad_s)
+            result = self.guard.apply(target, last.q_rad, torque, torque, last.qd_rad_s)
             if result.status is GuardStatus.NON_FINITE:
                 supervisor.trip(SafetyState.NON_FINITE_COMMAND, now, str(result.non_finite[0]))
             elif (tilt := tilt_of_quat_wxyz(last.quat_torso_to_world_wxyz)) > FALL_TILT_RAD:
@@ -355,6 +381,7 @@ class Player:
             log=log,
             reference=reference,
             last_state=last,
+            balance_warnings=tuple(self.balance.warnings) if self.balance is not None else (),
         )
 
 

@@ -1,4 +1,4 @@
-"""`gaitlab play TABLE...`: joint tables played with PD + gravity compensation at 1 kHz, in MuJoCo or
+"""`gaitlab play TABLE...`: joint tables played at 1 kHz (PD + feed-forward, with the balance stabilizer unless --no-stabilizer), in MuJoCo or
 over the UDP hardware link; prints what the robot did. Exit 1 on a fall or a safety event."""
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from gaitlab.cli.exit_codes import EXIT_CHECK_FAILED, EXIT_OK
 
 def register(commands: Subcommands) -> None:
     play = commands.add_parser(
-        "play", help="play joint tables on the robot: PD + gravity compensation at 1 kHz"
+        "play", help="play joint tables on the robot at 1 kHz: PD + feed-forward, with the balance stabilizer"
     )
     play.add_argument("tables", nargs="+", type=Path, metavar="TABLE", help="joint tables, played in order")
     play.add_argument("--robot", default="tulip")
@@ -34,6 +34,12 @@ def register(commands: Subcommands) -> None:
         default="table",
         help="gravity feed-forward: the table's column (default), computed on board each tick, or off (PD only)",
     )
+    play.add_argument(
+        "--no-stabilizer",
+        dest="stabilizer",
+        action="store_false",
+        help="open loop: the table's row with robot.yaml's gains, no balance feedback (docs/balance.md)",
+    )
     play.add_argument("--record", type=Path, metavar="OUT.rrd", help="write a rerun recording of the run")
     play.set_defaults(run=run)
 
@@ -47,18 +53,22 @@ def run(args: argparse.Namespace) -> int:
     robot = load_robot(args.robot)
     tables = load_sequence(args.tables, robot, robot.control_period_s)
     gravity = GravitySource(args.gravity)
+    if args.stabilizer:
+        from gaitlab.feedforward import with_feedforward
+
+        tables = [with_feedforward(robot, table) for table in tables]
     if args.backend == "udp":
         from runtime.link.udp_backend import UdpBackend
 
         backend = UdpBackend(robot, (args.host, args.port), timeout_s=args.state_timeout_ms / 1000)
         try:
-            result = play_on(robot, backend, tables, args.duration, gravity)
+            result = play_on(robot, backend, tables, args.duration, gravity, stabilizer=args.stabilizer)
         finally:
             backend.close()
     else:
         from runtime.sim.playback import play_on_mujoco
 
-        result = play_on_mujoco(robot, tables, args.duration, gravity)
+        result = play_on_mujoco(robot, tables, args.duration, gravity, args.stabilizer)
     print(format_result(result, tables))
     if args.record is not None:
         from gaitlab.present.rerun.playback import record_playback

@@ -86,3 +86,32 @@ standing_posture_deg:
   right_ankle_pitch: -15
 
 required_static_margin_m: 0.01
+
+# Balance stabilizer (docs/balance.md; schema: runtime/robot/stabilizer_config.py). While it runs the
+# leg joints play with compliant gains kp = I ω², kd = 2 ζ I ω (I = 1/(M⁻¹)_ii of the hanging leg)
+# and the table's inverse-dynamics feed-forward; the gains above are the open-loop (and fallback) ones.
+stabilizer:
+  joint_bandwidth_rad_s: 45
+  joint_damping_ratio: 0.4
+  zmp_gain: 3.0
+  cop_margin_m: 0.01
+  force_difference_m_per_N_s: 0.0003
+  force_difference_leak_s: 1.0
+  max_leg_difference_m: 0.04
+  touchdown_force_N: 40
+  liftoff_force_N: 15
+  reach_rate_m_s: 0.1
+  max_reach_m: 0.03
+  reach_leak_s: 1.0
+  step_allowance_m: [0.05, 0.03]
+  max_step_m: [0.15, 0.10]
+  step_recovery: 0.5
+  step_rate_m_s: 1.0
+  min_step_width_m: 0.12
+  early_landing_m: 0.05
+  early_landing_rate_m_s: 0.3
+  attitude_kp_rad_s: 1.0
+  attitude_ki_rad_s2: 0.3
+  max_sensor_force_N: 900
+  max_tilt_rate_rad_s: 20
+  fault_fade_s: 0.2

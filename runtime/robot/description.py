@@ -17,6 +17,7 @@ from pydantic import Field, StrictInt
 
 from runtime.config import NonNegativeReal, PositiveReal, Real, StrictModel, Vector2
 from runtime.robot.side import Side
+from runtime.robot.stabilizer_config import StabilizerConfig
 
 
 class Motor(StrictModel):
@@ -110,6 +111,11 @@ class RobotDescription(StrictModel):
     )
     required_static_margin_m: NonNegativeReal = Field(
         default=0.01, description="Default static stability margin a gait must keep [m]."
+    )
+    stabilizer: StabilizerConfig | None = Field(
+        default=None,
+        description="Balance stabilizer: compliant gains, feedback gains and limits (docs/balance.md); "
+        "none: open-loop playback only.",
     )
 
 

@@ -15,7 +15,8 @@ def play_on_mujoco(
     tables: list[JointTable],
     duration_s: float | None = None,
     gravity: GravitySource = GravitySource.TABLE,
+    stabilizer: bool = False,
 ) -> PlaybackResult:
-    """Play in-process in MuJoCo, with ground truth for distance and slip."""
+    """Play in-process in MuJoCo, with ground truth for distance and slip; `stabilizer` as `play_on`."""
     sim = MujocoSim(robot)
-    return play_on(robot, sim, tables, duration_s, gravity, sim.ground_truth)
+    return play_on(robot, sim, tables, duration_s, gravity, sim.ground_truth, stabilizer)

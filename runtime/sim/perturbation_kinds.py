@@ -1,0 +1,41 @@
+"""The perturbations a robustness sweep knows (`runtime.sim.perturbations` applies them), as plain
+data that imports no simulator."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Kind:
+    """A perturbation: its unit, the nominal value, the sweep's first step and direction."""
+
+    unit: str
+    description: str
+    nominal: float
+    step: float
+    """First sweep step away from nominal (its sign: the harder direction)."""
+    limit: float
+    """Hardest value a sweep tries."""
+
+
+KINDS: dict[str, Kind] = {
+    "push_swing_side": Kind("N", "push on the torso toward the swing foot's side", 0.0, 20.0, 400.0),
+    "push_stance_side": Kind("N", "push on the torso toward the stance foot's side", 0.0, 20.0, 400.0),
+    "push_forward": Kind("N", "push on the torso forward", 0.0, 25.0, 600.0),
+    "push_backward": Kind("N", "push on the torso backward", 0.0, 25.0, 600.0),
+    "torso_mass": Kind("x", "torso mass (and inertia) factor", 1.0, 0.25, 4.0),
+    "link_mass": Kind("x", "mass (and inertia) factor of every link", 1.0, 0.1, 3.0),
+    "torso_com_forward": Kind("mm", "torso CoM shifted forward", 0.0, 10.0, 200.0),
+    "friction": Kind("x", "floor and foot sliding friction factor", 1.0, -0.15, 0.05),
+    "floor_uphill": Kind("deg", "floor rising ahead of the robot", 0.0, 1.0, 20.0),
+    "floor_downhill": Kind("deg", "floor falling ahead of the robot", 0.0, 1.0, 20.0),
+    "floor_roll_left": Kind("deg", "floor falling to the robot's left", 0.0, 1.0, 20.0),
+    "floor_roll_right": Kind("deg", "floor falling to the robot's right", 0.0, 1.0, 20.0),
+    "box": Kind("mm", "rigid box under one landing footprint", 0.0, 3.0, 60.0),
+    "torque": Kind("x", "motor torque constant factor", 1.0, -0.1, 0.1),
+    "joint_damping": Kind("x", "joint viscous damping and Coulomb friction factor", 1.0, 2.0, 60.0),
+    "delay": Kind("ms", "control delay: the command from state k applied at step k + d", 0.0, 2.0, 60.0),
+    "joint_noise": Kind("deg", "white noise on the joint angle readings (sigma)", 0.0, 0.05, 3.0),
+}
+"""Every perturbation kind by name."""
