@@ -131,6 +131,8 @@ class Stabilizer:
         self.was_planned_down = [True, True]
         self.touched = [True, True]
         """The foot has met the ground since it was last planned down."""
+        self.lowering = [False, False]
+        """The swinging foot is being put down early (stepping)."""
         self.airborne_s = [0.0, 0.0]
         """How long the foot has felt no ground during its swing [s]."""
         self.ankle_torque_Nm[:] = 0.0
@@ -267,37 +269,33 @@ class Stabilizer:
         g = self.gains
         for j in range(2):
             planned = bool(plan.contact[j])
-            if planned and in_contact[j]:
-                self.touched[j] = True
-            if planned and not self.touched[j]:
-                self.height_m[j] = max(-g.max_reach_m, self.height_m[j] - g.reach_rate_m_s * self.dt)
-            elif planned:
-                self.height_m[j] *= 1.0 - self.dt / g.reach_leak_s
-            elif not in_contact[j]:
+            if not planned and self.was_planned_down[j]:  # lift-off: the swing starts as planned
+                self.touched[j] = self.landed[j] = self.lowering[j] = False
+                self.airborne_s[j] = 0.0
+                self.height_m[j] = 0.0
+            self.was_planned_down[j] = planned
+            if planned:
+                self.landed[j] = self.lowering[j] = False
+                self.touched[j] = self.touched[j] or in_contact[j]
+                if not self.touched[j]:
+                    self.height_m[j] = max(-g.max_reach_m, self.height_m[j] - g.reach_rate_m_s * self.dt)
+                else:
+                    self.height_m[j] *= 1.0 - self.dt / g.reach_leak_s
+                continue
+            if not in_contact[j]:
                 self.airborne_s[j] += self.dt
             elif (
                 not self.landed[j]
                 and self.airborne_s[j] >= AIRBORNE_BEFORE_LANDING_S
-                and (plan.swing_progress[j] >= LANDING_FROM or self.height_m[j] < 0.0)
+                and (plan.swing_progress[j] >= LANDING_FROM or self.lowering[j])
             ):
                 self.landed[j] = self.touched[j] = True
                 self.landed_at_m[j] = plan.sole_position_m[j, :2]
                 self.landed_offset_m[j] = self.offset_m[j]
             if self.landed[j]:
-                if planned:
-                    self.landed[j] = False
-                else:
-                    # hold the foot where it met the ground: cancel the planned motion since then
-                    self.offset_m[j] = self.landed_offset_m[j] - (
-                        plan.sole_position_m[j, :2] - self.landed_at_m[j]
-                    )
-                    self.height_m[j] = -float(plan.sole_position_m[j, 2])
-            if not planned and self.was_planned_down[j]:
-                self.touched[j] = self.landed[j]
-                self.airborne_s[j] = 0.0
-                if not self.landed[j]:
-                    self.height_m[j] = 0.0  # lift-off: the swing starts as planned
-            self.was_planned_down[j] = planned
+                # hold the foot where it met the ground: cancel the planned motion since then
+                self.offset_m[j] = self.landed_offset_m[j] - (plan.sole_position_m[j, :2] - self.landed_at_m[j])
+                self.height_m[j] = -float(plan.sole_position_m[j, 2])
 
     def _step(self, error: np.ndarray, plan: PlanRow) -> None:
         """Move the swinging foot's landing by the DCM error the ankles will not absorb by then."""
@@ -346,6 +344,8 @@ class Stabilizer:
             step = min(g.step_rate_m_s * self.dt, distance * self.dt / left)
             self.offset_m[swing, axis] = _toward(self.offset_m[swing, axis], goal[axis], step)
         if early > g.early_landing_m:
+            self.lowering[swing] = True
+        if self.lowering[swing]:
             self.height_m[swing] -= g.early_landing_rate_m_s * self.dt
 
 

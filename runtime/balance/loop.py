@@ -34,6 +34,10 @@ FEEDFORWARD_COLUMN = "tau_feedforward_Nm"
 """The inverse-dynamics feed-forward a table must carry for the stabilizer [N·m], (n, nq)."""
 
 
+SWING_RAMP = 0.2
+"""Share of a swing over which the stance-relative correction of the swinging foot comes in."""
+SWING_FADE_S = 0.3
+"""Time over which it fades out after touchdown [s]."""
 FRICTION_SPEED_RAD_S = 0.05
 """Planned joint speed at which the Coulomb friction feed-forward reaches 76 % (tanh(1)) [rad/s]."""
 
@@ -92,6 +96,10 @@ class BalanceLoop:
         self.estimator = AttitudeEstimator(config.attitude_kp_rad_s, config.attitude_ki_rad_s2)
         self.contacts = ContactDetector(config.touchdown_force_N, config.liftoff_force_N)
         self.kinematics = MeasuredKinematics(robot)
+        self.planned_kinematics = MeasuredKinematics(robot)
+        self._swing_twist = np.zeros((2, 6))
+        """Each foot's last correction keeping it where planned relative to the stance sole."""
+        self._swing_hold = np.zeros(2)
         self.compliant_kp, self.compliant_kd = compliant_gains(robot, config)
         self.stiff_kp, self.stiff_kd = robot.kp_Nm_per_rad.copy(), robot.kd_Nms_per_rad.copy()
         self.kp, self.kd = self.compliant_kp.copy(), self.compliant_kd.copy()
@@ -144,6 +152,8 @@ class BalanceLoop:
         self.contacts.reset()
         self.delta_q_rad[:] = 0.0
         self.delta_tau_Nm[:] = 0.0
+        self._swing_twist[:] = 0.0
+        self._swing_hold[:] = 0.0
         self.faulted = False
         self.fade = 1.0
         self.kp[:], self.kd[:] = self.compliant_kp, self.compliant_kd
@@ -176,6 +186,7 @@ class BalanceLoop:
             (self.contacts.in_contact[0], self.contacts.in_contact[1]),
             _row(plan, k),
         )
+        self.planned_kinematics.update(q_d, qd_d)
         self._corrections(k, qd_d)
         q_d += self.delta_q_rad
         tau_Nm += self.delta_tau_Nm
@@ -232,15 +243,43 @@ class BalanceLoop:
         turn = self._yaw[0] - float(self.plan.sole_yaw_rad[k, 0])
         c, s = math.cos(turn), math.sin(turn)
         twist = self._twist
+        self._swing_corrections(k)
         for j, leg in enumerate(self.kinematics.legs):
             x, y, z = stabilizer.sole_offset_m[j]
             level = np.array([c * x - s * y, s * x + c * y, z])
             twist[:3] = self.tilt.T @ level
             twist[3:] = 0.0
+            twist += self._swing_twist[j] * self._swing_hold[j]
             self.delta_q_rad[self._legs[j]] = np.linalg.solve(leg.jacobian_sole_in_base, twist)
             pitch, roll = self._ankles[j]
             self.delta_tau_Nm[pitch] += stabilizer.ankle_torque_Nm[j, 0]
             self.delta_tau_Nm[roll] += stabilizer.ankle_torque_Nm[j, 1]
+
+    def _swing_corrections(self, k: int) -> None:
+        """A swinging foot's pose relative to the stance sole as planned, whatever the stance leg's
+        joints do (the stabilizer leans the body over the stance ankle): T_swing = T_stance,measured
+        T_stance,planned⁻¹ T_swing,planned in B, ramped in over the first part of the swing and held,
+        fading, after touchdown."""
+        assert self.plan is not None
+        contact = self.plan.contact[k]
+        progress = self.plan.swing_progress[k]
+        for j in range(2):
+            stance = 1 - j
+            if not contact[j] and contact[stance] and not self.stabilizer.landed[j]:
+                measured = self.kinematics.legs[stance]
+                planned = self.planned_kinematics.legs[stance]
+                swing = self.planned_kinematics.legs[j]
+                turn = measured.rotation_sole_to_base @ planned.rotation_sole_to_base.T
+                position = measured.position_sole_in_base_m + turn @ (
+                    swing.position_sole_in_base_m - planned.position_sole_in_base_m
+                )
+                self._swing_twist[j, :3] = position - swing.position_sole_in_base_m
+                self._swing_twist[j, 3:] = 0.5 * np.array(
+                    [turn[2, 1] - turn[1, 2], turn[0, 2] - turn[2, 0], turn[1, 0] - turn[0, 1]]
+                )
+                self._swing_hold[j] = min(1.0, float(progress[j]) / SWING_RAMP)
+            else:
+                self._swing_hold[j] = max(0.0, self._swing_hold[j] - self.period_s / SWING_FADE_S)
 
     def _fade_out(self, q_d: np.ndarray, tau_Nm: np.ndarray) -> None:
         """After a fault: the last corrections and the compliant gains fade to open-loop playback."""
