@@ -294,7 +294,9 @@ class Stabilizer:
                 self.landed_offset_m[j] = self.offset_m[j]
             if self.landed[j]:
                 # hold the foot where it met the ground: cancel the planned motion since then
-                self.offset_m[j] = self.landed_offset_m[j] - (plan.sole_position_m[j, :2] - self.landed_at_m[j])
+                self.offset_m[j] = self.landed_offset_m[j] - (
+                    plan.sole_position_m[j, :2] - self.landed_at_m[j]
+                )
                 self.height_m[j] = -float(plan.sole_position_m[j, 2])
 
     def _step(self, error: np.ndarray, plan: PlanRow) -> None:

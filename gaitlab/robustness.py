@@ -6,8 +6,7 @@ or `Kind.limit` is reached, then bisects `BISECTIONS` times between the last val
 first that fell. With explicit values (`KIND=V1,V2,...`) only those are played. Sweeps are independent
 and run on the project's executor (`gaitlab.executor`), one sweep per task.
 
-Tables without the inverse-dynamics feed-forward (format version 1) get it computed offline for the
-stabilized runs (`gaitlab.feedforward`); open-loop runs play the table as it is.
+Stabilized runs need tables of format version 2 (their inverse dynamics and planned contact).
 """
 
 from __future__ import annotations
@@ -212,15 +211,15 @@ def _player(robot_name: str, table_path: Path, kind: str, stabilized: bool) -> C
 
 @lru_cache(maxsize=8)
 def _loaded(robot_name: str, table_path: Path, stabilized: bool) -> tuple[Robot, list[JointTable]]:
-    """The robot and the table (with its feed-forward for the stabilizer), once per worker."""
-    from gaitlab.feedforward import with_feedforward
+    """The robot and the table, once per worker (the stabilizer needs a version-2 table)."""
+    from runtime.balance.loop import check_playable
     from runtime.robot.model import load_robot
     from runtime.table_validation import load_sequence
 
     robot = load_robot(robot_name)
     tables = load_sequence([table_path], robot, robot.control_period_s)
     if stabilized:
-        tables = [with_feedforward(robot, table) for table in tables]
+        check_playable(tables)
     return robot, tables
 
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from gaitlab.cli.common import Subcommands
+from gaitlab.cli.common import DURATION_S, Subcommands
 from gaitlab.cli.exit_codes import EXIT_CHECK_FAILED, EXIT_OK
 from gaitlab.errors import UsageError
 
@@ -19,7 +19,7 @@ def register(commands: Subcommands) -> None:
         "demo", help="the main job: robot summary, standing, check + export, walk in MuJoCo"
     )
     demo.add_argument("--robot", default="tulip")
-    demo.add_argument("--duration", type=float, default=3.0, help="standing time [s]")
+    demo.add_argument("--duration", type=DURATION_S, default=3.0, help="standing time [s]")
     demo.set_defaults(run=run)
 
 
@@ -65,15 +65,16 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _episode(robot_gaits: Path, tables: Path, record: Path) -> int:
-    """Retime the strategy's gaits (not the kicks) into `tables`, then run and record one attacker episode."""
+    """Retime the strategy's gaits that have no dynamic version (not the kicks) into `tables`, then run
+    and record one attacker episode."""
     from gaitlab.cli.episodes import run_episodes
-    from gaitlab.episodes import RETIMED_GAITS, gait_sources
+    from gaitlab.episodes import gait_sources, gaits_to_retime
     from gaitlab.files import write_atomically
     from gaitlab.phases.load import load_gait
     from gaitlab.retime.gait import retime_gait
     from runtime.table import SUFFIX, encode_table
 
-    for source in gait_sources(robot_gaits, RETIMED_GAITS):
+    for source in gait_sources(robot_gaits, gaits_to_retime(tables)):
         retimed = retime_gait(load_gait(source))
         if retimed.table is not None:
             write_atomically(

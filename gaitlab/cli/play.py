@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from gaitlab.cli.common import Subcommands
+from gaitlab.cli.common import DURATION_S, Subcommands, number
 from gaitlab.cli.exit_codes import EXIT_CHECK_FAILED, EXIT_OK
 
 
@@ -17,22 +17,34 @@ def register(commands: Subcommands) -> None:
     play.add_argument("tables", nargs="+", type=Path, metavar="TABLE", help="joint tables, played in order")
     play.add_argument("--robot", default="tulip")
     play.add_argument("--backend", choices=["mujoco", "udp"], default="mujoco")
-    play.add_argument("--duration", type=float, help="stop after this much time [s]")
+    play.add_argument("--duration", type=DURATION_S, help="stop after this much time [s]")
     play.add_argument("--host", default="127.0.0.1", help="robot (or sim-server) address for --backend udp")
+    play.add_argument(
+        "--key-file",
+        type=Path,
+        help="link key (hex, mode 0600) for --backend udp: the authenticated protocol (docs/hardware-protocol.md)",
+    )
+    play.add_argument(
+        "--allow-remote", action="store_true", help="allow a non-loopback --host (needs --key-file)"
+    )
     play.add_argument(
         "--port", type=int, default=47100, help="robot (or sim-server) UDP port for --backend udp"
     )
     play.add_argument(
         "--state-timeout-ms",
-        type=float,
+        type=number("a finite time > 0 [ms]", 0.0, above=True),
         default=1.0,
         help="wait this long for each state over UDP [ms] (default 1; more against a sim-server, which runs in lockstep)",
     )
     play.add_argument(
+        "--feedforward",
         "--gravity",
-        choices=["table", "online", "off"],
+        dest="feedforward",
+        choices=["table", "inverse_dynamics", "gravity", "online", "off"],
         default="table",
-        help="gravity feed-forward: the table's column (default), computed on board each tick, or off (PD only)",
+        help="torque added to the PD: the table's best (default: its inverse dynamics, gravity for a "
+        "version-1 table), its inverse dynamics, its gravity compensation, gravity computed on board "
+        "each tick, or off (PD only)",
     )
     play.add_argument(
         "--no-stabilizer",
@@ -45,22 +57,31 @@ def register(commands: Subcommands) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from runtime.joint_control import GravitySource
+    from runtime.joint_control import GravitySource, feedforward_column
     from runtime.playback import format_result, play_on
     from runtime.robot.model import load_robot
     from runtime.table_validation import load_sequence
 
     robot = load_robot(args.robot)
     tables = load_sequence(args.tables, robot, robot.control_period_s)
-    gravity = GravitySource(args.gravity)
+    gravity = GravitySource(args.feedforward)
+    for table in tables:
+        feedforward_column(table, gravity)  # refuses a source the table lacks before anything moves
     if args.stabilizer:
-        from gaitlab.feedforward import with_feedforward
+        from runtime.balance.loop import check_playable
 
-        tables = [with_feedforward(robot, table) for table in tables]
+        check_playable(tables, gravity)
     if args.backend == "udp":
+        from runtime.link.auth import load_key
         from runtime.link.udp_backend import UdpBackend
 
-        backend = UdpBackend(robot, (args.host, args.port), timeout_s=args.state_timeout_ms / 1000)
+        backend = UdpBackend(
+            robot,
+            (args.host, args.port),
+            timeout_s=args.state_timeout_ms / 1000,
+            allow_remote=args.allow_remote,
+            key=load_key(args.key_file) if args.key_file is not None else None,
+        )
         try:
             result = play_on(robot, backend, tables, args.duration, gravity, stabilizer=args.stabilizer)
         finally:

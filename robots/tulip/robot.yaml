@@ -87,6 +87,9 @@ standing_posture_deg:
 
 required_static_margin_m: 0.01
 
+# Friction a dynamic gait may rely on (README.md, "Ground contact"): below the simulated floor's 1.0.
+ground_friction_coefficient: 0.6
+
 # Balance stabilizer (docs/balance.md; schema: runtime/robot/stabilizer_config.py). While it runs the
 # leg joints play with compliant gains kp = I ω², kd = 2 ζ I ω (I = 1/(M⁻¹)_ii of the hanging leg)
 # and the table's inverse-dynamics feed-forward; the gains above are the open-loop (and fallback) ones.

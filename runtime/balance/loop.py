@@ -5,7 +5,8 @@ It checks the sensors the stabilizer reads (a corner force that is not finite, n
 `max_tilt_rate_rad_s`, is a fault: the corrections fade out over `fault_fade_s` and stay off, the
 gains return to robot.yaml's stiff ones, with a latched warning), updates the attitude estimator and
 the measured kinematics, runs `controllers.stabilizer`, and writes the corrections into the row's
-q_d (each sole's offset through its leg's Jacobian) and feed-forward torque (the ankle torques).
+q_d (each sole's offset through its leg's Jacobian) and feed-forward torque (the ankle torques and the
+joints' Coulomb friction along the planned motion; the table's feed-forward has the viscous part).
 
 While it runs, the leg joints play with compliant gains, kp = I ω², kd = 2 ζ I ω with I = 1/(M⁻¹)_ii
 of the leg hanging from the torso (`compliant_gains`): low enough that the loop stays stable with
@@ -25,14 +26,11 @@ from runtime.balance.estimation import AttitudeEstimator, ContactDetector
 from runtime.balance.kinematics import MeasuredKinematics, rotation_of_tilt
 from runtime.balance.plan import BalancePlan
 from runtime.errors import ConfigurationError, InputError
+from runtime.joint_control import GravitySource
 from runtime.robot.model import Robot, leg_joint_names
 from runtime.robot.side import SIDES
 from runtime.robot.stabilizer_config import StabilizerConfig
 from runtime.table import JointTable
-
-FEEDFORWARD_COLUMN = "tau_feedforward_Nm"
-"""The inverse-dynamics feed-forward a table must carry for the stabilizer [N·m], (n, nq)."""
-
 
 SWING_RAMP = 0.2
 """Share of a swing over which the stance-relative correction of the swinging foot comes in."""
@@ -138,14 +136,8 @@ class BalanceLoop:
     def start(self, tables: list[JointTable], ramp_rows: int, state: RobotState) -> None:
         """Prepare a run of `tables` (the player's reference has `ramp_rows` rows before them).
 
-        Raises `ConfigurationError` for a table without the inverse-dynamics feed-forward, which the
-        compliant gains need."""
-        for table in tables:
-            if FEEDFORWARD_COLUMN not in table.arrays:
-                raise ConfigurationError(
-                    f"table '{table.metadata.get('gait')}' has no {FEEDFORWARD_COLUMN} column: the stabilizer's "
-                    "compliant gains need the inverse-dynamics feed-forward (table format version 2)"
-                )
+        Raises `ConfigurationError` for a table without the inverse dynamics (`check_playable`)."""
+        check_playable(tables)
         self.plan = BalancePlan.of(tables, ramp_rows, self.period_s)
         self.stabilizer.reset()
         self.estimator.reset(state.quat_torso_to_world_wxyz)
@@ -238,8 +230,8 @@ class BalanceLoop:
         assert self.plan is not None
         stabilizer = self.stabilizer
         robot = self.robot
-        np.multiply(robot.damping_Nms_per_rad, qd_d, out=self.delta_tau_Nm)
-        self.delta_tau_Nm += robot.friction_Nm * np.tanh(qd_d / FRICTION_SPEED_RAD_S)
+        np.tanh(qd_d / FRICTION_SPEED_RAD_S, out=self.delta_tau_Nm)
+        self.delta_tau_Nm *= robot.friction_Nm
         turn = self._yaw[0] - float(self.plan.sole_yaw_rad[k, 0])
         c, s = math.cos(turn), math.sin(turn)
         twist = self._twist
@@ -308,6 +300,24 @@ class BalanceLoop:
             if not math.isfinite(float(value)):
                 return f"a joint angle reads {float(value)}"
         return None
+
+
+def check_playable(tables: list[JointTable], source: GravitySource = GravitySource.TABLE) -> None:
+    """Raise `ConfigurationError` unless the stabilizer can play `tables` with the feed-forward from
+    `source`: its compliant gains need the table's inverse dynamics (format version 2), and its plan
+    the table's per-sole contact forces and centres of pressure."""
+    if source not in (GravitySource.TABLE, GravitySource.INVERSE_DYNAMICS):
+        raise ConfigurationError(
+            f"the stabilizer plays with the table's inverse dynamics, not the '{source.value}' feed-forward: "
+            "use --feedforward table or inverse_dynamics, or --no-stabilizer"
+        )
+    for table in tables:
+        if not table.has_inverse_dynamics:
+            raise ConfigurationError(
+                f"table '{table.metadata.get('gait')}' is format version {table.format_version}: the stabilizer "
+                "needs its inverse dynamics and planned contact forces (version 2); export it again, or "
+                "play it with --no-stabilizer"
+            )
 
 
 def _row(plan: BalancePlan, k: int) -> PlanRow:

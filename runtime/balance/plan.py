@@ -4,8 +4,8 @@ the tables once before a run.
 Every quantity is relative to a sole, in that sole's heading frame (x along the sole, y to its left,
 z up), so that it does not depend on where the gait's world frame lies: the planned CoM relative to
 each sole and its rate, the planned split of the vertical load between the feet and each foot's
-planned centre of pressure (the table's ZMP split between the soles as `gaitlab.feedforward` splits
-the feed-forward's contact wrench), the planned height and heading of each sole, and the time left
+planned centre of pressure (the table's per-sole contact forces and centres of pressure, format
+version 2: the same split its inverse-dynamics feed-forward was computed with), the planned height and heading of each sole, and the time left
 until each swinging foot is planned down. Tables that follow each other have their own world frames;
 `frame_yaw_rad` says how each row's frame is turned against the first table's.
 """
@@ -75,13 +75,12 @@ def _table_plan(table: JointTable, period_s: float, frame_yaw_rad: float) -> dic
     n = len(table)
     contact = np.column_stack([arrays["contact_left"], arrays["contact_right"]]).astype(bool)
     com = arrays["position_com_in_world_m"]
-    zmp = arrays["position_zmp_in_world_m"]
     poses = np.stack([arrays[key] for key in SOLE_KEYS], axis=1)  # (n, 2, 4, 4)
     position = poses[:, :, :3, 3]
     yaw = np.arctan2(poses[:, :, 1, 0], poses[:, :, 0, 0])
     com_in_sole = np.stack([_in_heading(com - position[:, j], yaw[:, j]) for j in range(2)], axis=1)
     rate = np.gradient(com_in_sole[:, :, :2], period_s, axis=0)
-    share, cop = _load_split(contact, zmp, position, yaw)
+    share, cop = _load_split(arrays, position, yaw)
     touchdown = _rows_to_touchdown(contact)
     liftoff = _rows_since_liftoff(contact)
     return {
@@ -110,22 +109,22 @@ def _in_heading(vector_in_world: np.ndarray, yaw_rad: np.ndarray) -> np.ndarray:
 
 
 def _load_split(
-    contact: np.ndarray, zmp: np.ndarray, position: np.ndarray, yaw: np.ndarray
+    arrays: dict[str, np.ndarray], position: np.ndarray, yaw: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Right foot's share and each foot's CoP: the ZMP projected on the segment between the sole
-    centres gives the share s, the rest δ is each loaded foot's CoP offset (in its sole frame)."""
-    n = len(contact)
-    left_to_right = position[:, 1, :2] - position[:, 0, :2]
-    along = np.einsum("ij,ij->i", zmp - position[:, 0, :2], left_to_right) / np.einsum(
-        "ij,ij->i", left_to_right, left_to_right
+    """Right foot's share of the planned vertical load (n,) and each foot's planned centre of
+    pressure in its sole heading frame (n, 2, 2) [m], from the table's per-sole columns."""
+    vertical = np.column_stack(
+        [arrays["force_left_in_world_N"][:, 2], arrays["force_right_in_world_N"][:, 2]]
     )
-    share = np.where(contact[:, 1], np.where(contact[:, 0], np.clip(along, 0.0, 1.0), 1.0), 0.0)
-    offset = np.zeros((n, 3))
-    offset[:, :2] = zmp - (position[:, 0, :2] + share[:, None] * left_to_right)
-    single_left, single_right = contact[:, 0] & ~contact[:, 1], contact[:, 1] & ~contact[:, 0]
-    offset[single_left, :2] = zmp[single_left] - position[single_left, 0, :2]
-    offset[single_right, :2] = zmp[single_right] - position[single_right, 1, :2]
-    cop = np.stack([_in_heading(offset, yaw[:, j])[:, :2] * contact[:, j, None] for j in range(2)], axis=1)
+    total = vertical.sum(axis=1)
+    share = np.where(total > 0.0, vertical[:, 1] / np.where(total > 0.0, total, 1.0), 0.0)
+    cop = np.stack(
+        [
+            _in_heading(arrays[key] - position[:, j], yaw[:, j])[:, :2] * (vertical[:, j, None] > 0.0)
+            for j, key in enumerate(("cop_left_in_world_m", "cop_right_in_world_m"))
+        ],
+        axis=1,
+    )
     return share, cop
 
 

@@ -1,6 +1,6 @@
 """The dribble-and-kick challenge end to end in MuJoCo (`gaitlab episodes`, runtime/sim/simulated_episode.py).
 
-Every episode plays the retimed joint tables with PD and gravity compensation on the field scene, with
+Every episode plays the dynamic joint tables with PD and their inverse dynamics on the field scene, with
 the simulated ball; vision runs on the rendered head-camera frames, the particle filter and the ball
 filter on the detections, and the strategy picks the next table from the world model alone. The
 episodes run in the CLI's worker processes (MUJOCO_GL=egl), so that this process's mujoco import does
@@ -9,7 +9,6 @@ not matter; the test reads the figures back from the command's JSON.
 
 from __future__ import annotations
 
-import json
 import math
 import subprocess
 import sys
@@ -21,6 +20,7 @@ import pytest
 
 from gaitlab.episodes import DEFAULT_GAITS, find_tables
 from gaitlab.errors import UsageError
+from gaitlab.strict_json import loads_strict
 from runtime.sim.episode import load_primitives
 from runtime.sim.kinematic_episode import KinematicEpisode
 from runtime.soccer.field import RobotPose, load_field
@@ -53,14 +53,17 @@ def attacker_run(soccer_tables: Path, tmp_path_factory: pytest.TempPathFactory) 
     )
     print("\n" + done.stdout)
     assert done.returncode in (0, 1), done.stderr[-3000:]
-    return {"done": done, "record": record, **json.loads(figures.read_text())}
+    return {"done": done, "record": record, **loads_strict(figures.read_text())}
 
 
 def test_attacker_scores_from_random_starts_without_falling(attacker_run: dict[str, Any]) -> None:
     episodes = attacker_run["episodes"]
     assert len(episodes) == EPISODES
     goals = [e for e in episodes if e["outcome"] == "goal"]
-    assert len(goals) >= 8, [(e["index"], e["outcome"], round(e["time_s"])) for e in episodes]
+    # issue 15's bars with the dynamic gaits: every episode scores (as with the static gaits), and
+    # the median time to a goal is at most 120 s (271–675 s with the retimed static gaits)
+    assert len(goals) == EPISODES, [(e["index"], e["outcome"], round(e["time_s"])) for e in episodes]
+    assert np.median([e["time_s"] for e in goals]) <= 120.0, [round(e["time_s"]) for e in goals]
     assert not any(e["outcome"] in ("fell", "own_goal") for e in episodes)
     assert attacker_run["done"].returncode == 0
     assert f"scored {len(goals)} of {EPISODES} within {TIME_LIMIT_S:.0f} s" in attacker_run["done"].stdout
@@ -101,7 +104,7 @@ def test_missing_tables_are_named(tmp_path: Path) -> None:
 def test_a_broken_table_is_refused_before_any_episode(soccer_tables: Path, tmp_path: Path) -> None:
     for table in soccer_tables.iterdir():
         (tmp_path / table.name).symlink_to(table)
-    broken = tmp_path / "step_left_retimed.table.npz"
+    broken = tmp_path / "step_left_dynamic.table.npz"
     broken.unlink()
     broken.write_text("not a table\n")
     out = tmp_path / "figures.json"
@@ -159,7 +162,7 @@ def test_defender_in_mujoco(soccer_tables: Path, tmp_path: Path) -> None:
     )
     print("\n" + done.stdout)
     assert done.returncode == 0, done.stderr[-3000:]
-    (episode,) = json.loads(figures.read_text())["episodes"]
+    (episode,) = loads_strict(figures.read_text())["episodes"]
     field = load_field("robocup_2012_adult")
     own_goal = np.array([-field.dimensions.length_m / 2, 0.0])
     robot = RobotPose(*episode["final_robot_xy_yaw"])
@@ -179,7 +182,7 @@ def test_localization_recovers_from_a_wrong_start_while_playing(soccer_tables: P
     )  # fmt: skip
     assert done.returncode == 0, done.stderr[-3000:]
     walks = {p.name: p.duration_s for p in load_primitives(soccer_tables) if p.translation_m > 0.01}
-    for episode in json.loads(figures.read_text())["episodes"]:
+    for episode in loads_strict(figures.read_text())["episodes"]:
         errors = episode["pose_errors"]
         print(
             f"\nepisode {episode['index']}: time [s], table, position error [m], heading error [deg]: "
