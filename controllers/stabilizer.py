@@ -25,8 +25,7 @@ step put down elsewhere shifts the rest of the gait with it. The stabilizer's ou
 change relative to the pelvis, (o_j − o_c, z_j), and the ankle torques; `runtime.balance` turns the
 former into joint angles through the leg Jacobians.
 
-Plain float arithmetic on preallocated state: it runs every control period (and in C, see
-`runtime.balance.native`, which mirrors this module line by line).
+Plain float arithmetic on preallocated state: it runs every control period.
 """
 
 from __future__ import annotations
@@ -37,7 +36,6 @@ from dataclasses import dataclass
 import numpy as np
 
 GRAVITY_M_S2 = 9.81
-SPLIT = True
 AIRBORNE_BEFORE_LANDING_S = 0.05
 """A swinging foot that meets the ground counts as landing early only after this long in the air [s]."""
 LANDING_FROM = 0.5
@@ -174,7 +172,7 @@ class Stabilizer:
         rx, ry = float(right_sole_from_left_m[0]), float(right_sole_from_left_m[1])
         segment = (c * rx + s * ry, -s * rx + c * ry)  # left → right sole in the plan's axes
         target_share = share
-        if SPLIT and (plan.contact[0] or self.landed[0]) and (plan.contact[1] or self.landed[1]):
+        if (plan.contact[0] or self.landed[0]) and (plan.contact[1] or self.landed[1]):
             length2 = segment[0] ** 2 + segment[1] ** 2
             along = (dpx * segment[0] + dpy * segment[1]) / length2
             target_share = _clip(share + along, 0.0, 1.0)

@@ -5,8 +5,6 @@ still), each sole's pose and the velocity of its origin, and the 6×6 geometric 
 over its own leg's joints (linear rows first), with which a change of a sole's position relative to
 the torso becomes a change of that leg's joint angles. The stabilizer turns these into the CoM
 relative to each sole, in a frame that is level (the IMU's tilt) and turned to the sole's heading.
-
-This is the reference implementation; `runtime.balance.native` computes the same in C.
 """
 
 from __future__ import annotations
