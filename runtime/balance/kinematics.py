@@ -72,6 +72,17 @@ class MeasuredKinematics:
             self._jacobian[:] = pin.getFrameJacobian(model, data, frame, pin.LOCAL_WORLD_ALIGNED)
             leg.jacobian_sole_in_base[:] = self._jacobian[:, columns]
 
+    def update_poses(self, q_rad: np.ndarray) -> None:
+        """Only the soles' poses (rotation and position in B) at joint angles `q_rad` [rad]: what the
+        planned posture is needed for (no CoM, velocities or Jacobians)."""
+        model, data = self.model, self.data
+        self.q[self._q_index] = q_rad
+        pin.forwardKinematics(model, data, self.q)
+        for leg, frame in zip(self.legs, self._sole, strict=True):
+            placement = pin.updateFramePlacement(model, data, frame)
+            leg.rotation_sole_to_base[:] = placement.rotation
+            leg.position_sole_in_base_m[:] = placement.translation
+
 
 def rotation_of_tilt(roll_rad: float, pitch_rad: float) -> np.ndarray:
     """Ry(pitch) Rx(roll): the torso's attitude without its yaw (R = Rz Ry Rx)."""

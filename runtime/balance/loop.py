@@ -119,6 +119,7 @@ class BalanceLoop:
         self._right_from_left = np.zeros(2)
         self._force = np.zeros(2)
         self._twist = np.zeros(6)
+        self._relative_rate = np.zeros(3)
         self._table = 0
 
     @classmethod
@@ -178,8 +179,7 @@ class BalanceLoop:
             (self.contacts.in_contact[0], self.contacts.in_contact[1]),
             _row(plan, k),
         )
-        self.planned_kinematics.update(q_d, qd_d)
-        self._corrections(k, qd_d)
+        self._corrections(k, q_d, qd_d)
         q_d += self.delta_q_rad
         tau_Nm += self.delta_tau_Nm
 
@@ -198,11 +198,16 @@ class BalanceLoop:
         self.tilt = tilt
         kin = self.kinematics
         kin.update(state.q_rad, state.qd_rad_s)
-        gyro = state.gyro_rad_s
+        wx, wy, wz = (float(v) for v in state.gyro_rad_s)
         com = kin.position_com_in_base_m
+        rate = self._relative_rate
         for j, leg in enumerate(kin.legs):
             relative = com - leg.position_sole_in_base_m
-            rate = np.cross(gyro, relative) + kin.velocity_com_in_base_m_s - leg.velocity_sole_in_base_m_s
+            rx, ry, rz = float(relative[0]), float(relative[1]), float(relative[2])
+            np.subtract(kin.velocity_com_in_base_m_s, leg.velocity_sole_in_base_m_s, out=rate)
+            rate[0] += wy * rz - wz * ry  # ω × r: the torso's rotation moves the CoM over the sole
+            rate[1] += wz * rx - wx * rz
+            rate[2] += wx * ry - wy * rx
             level = tilt @ relative
             level_rate = tilt @ rate
             rotation = tilt @ leg.rotation_sole_to_base
@@ -224,7 +229,7 @@ class BalanceLoop:
             )
             self.contacts.update(j, self._force[j])
 
-    def _corrections(self, k: int, qd_d: np.ndarray) -> None:
+    def _corrections(self, k: int, q_d: np.ndarray, qd_d: np.ndarray) -> None:
         """Each sole's offset through its leg's Jacobian into Δq; the ankle torques and the joint
         friction along the planned motion into Δτ."""
         assert self.plan is not None
@@ -235,7 +240,7 @@ class BalanceLoop:
         turn = self._yaw[0] - float(self.plan.sole_yaw_rad[k, 0])
         c, s = math.cos(turn), math.sin(turn)
         twist = self._twist
-        self._swing_corrections(k)
+        self._swing_corrections(k, q_d)
         for j, leg in enumerate(self.kinematics.legs):
             x, y, z = stabilizer.sole_offset_m[j]
             level = np.array([c * x - s * y, s * x + c * y, z])
@@ -247,7 +252,7 @@ class BalanceLoop:
             self.delta_tau_Nm[pitch] += stabilizer.ankle_torque_Nm[j, 0]
             self.delta_tau_Nm[roll] += stabilizer.ankle_torque_Nm[j, 1]
 
-    def _swing_corrections(self, k: int) -> None:
+    def _swing_corrections(self, k: int, q_d: np.ndarray) -> None:
         """A swinging foot's pose relative to the stance sole as planned, whatever the stance leg's
         joints do (the stabilizer leans the body over the stance ankle): T_swing = T_stance,measured
         T_stance,planned⁻¹ T_swing,planned in B, ramped in over the first part of the swing and held,
@@ -255,9 +260,13 @@ class BalanceLoop:
         assert self.plan is not None
         contact = self.plan.contact[k]
         progress = self.plan.swing_progress[k]
+        planned_poses = False
         for j in range(2):
             stance = 1 - j
             if not contact[j] and contact[stance] and not self.stabilizer.landed[j]:
+                if not planned_poses:  # the planned posture's soles, only while a foot swings
+                    self.planned_kinematics.update_poses(q_d)
+                    planned_poses = True
                 measured = self.kinematics.legs[stance]
                 planned = self.planned_kinematics.legs[stance]
                 swing = self.planned_kinematics.legs[j]
