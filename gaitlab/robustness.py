@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any
 
 from gaitlab.executor import Executor, LocalExecutor, run_all
 from runtime.errors import InputError, did_you_mean
-from runtime.sim.perturbation_kinds import KINDS, Kind
+from runtime.sim.perturbation_kinds import PERTURBATIONS, Kind
 
 if TYPE_CHECKING:
     from runtime.robot.model import Robot
@@ -76,7 +76,7 @@ class Sweep:
     trials: list[Trial] = field(default_factory=list)
 
     def _harder(self, trial: Trial) -> float:
-        spec = KINDS[self.kind]
+        spec = PERTURBATIONS[self.kind]
         return math.copysign(1.0, spec.step) * (trial.value - spec.nominal)
 
     @property
@@ -102,7 +102,10 @@ class Sweep:
         if bar is None:
             return None
         held = self.held
-        return held is not None and math.copysign(1.0, KINDS[self.kind].step) * (held - bar.value) >= -1e-9
+        return (
+            held is not None
+            and math.copysign(1.0, PERTURBATIONS[self.kind].step) * (held - bar.value) >= -1e-9
+        )
 
 
 def parse_perturbations(specs: Sequence[str]) -> dict[str, list[float] | None]:
@@ -113,13 +116,13 @@ def parse_perturbations(specs: Sequence[str]) -> dict[str, list[float] | None]:
         name, _, values_text = spec.partition("=")
         name = name.strip()
         if name in ("all", "bar") and not values_text:
-            for kind in KINDS if name == "all" else BAR:
+            for kind in PERTURBATIONS if name == "all" else BAR:
                 chosen.setdefault(kind, None)
             continue
-        if name not in KINDS:
+        if name not in PERTURBATIONS:
             raise InputError.single(
                 Path("--perturbation"),
-                f"unknown kind '{name}'{did_you_mean(name, KINDS)}; expected one of {', '.join(KINDS)}, bar, all",
+                f"unknown kind '{name}'{did_you_mean(name, PERTURBATIONS)}; expected one of {', '.join(PERTURBATIONS)}, bar, all",
                 field=spec,
             )
         chosen[name] = (
@@ -136,7 +139,7 @@ def _magnitude(kind: str, text: str, spec: str) -> float:
     if not math.isfinite(value) or value < 0:
         raise InputError.single(
             Path("--perturbation"),
-            f"{kind}: expected a finite magnitude >= 0 [{KINDS[kind].unit}], found '{text}'",
+            f"{kind}: expected a finite magnitude >= 0 [{PERTURBATIONS[kind].unit}], found '{text}'",
             field=spec,
         )
     return value
@@ -161,7 +164,7 @@ def run_sweep(task: SweepTask) -> Sweep:
     if task.values is not None:
         sweep.trials = [play(value) for value in task.values]
         return sweep
-    sweep.trials = bracket(KINDS[task.kind], play)
+    sweep.trials = bracket(PERTURBATIONS[task.kind], play)
     return sweep
 
 
@@ -190,14 +193,15 @@ def bracket(spec: Kind, play: Callable[[float], Trial]) -> list[Trial]:
 
 
 def _player(robot_name: str, table_path: Path, kind: str, stabilized: bool) -> Callable[[float], Trial]:
-    from runtime.balance.loop import BalanceLoop
-    from runtime.sim.perturbations import play_perturbed
+    from runtime.sim.perturbations import KINDS, OPEN_LOOP, judge
 
     robot, tables = _loaded(robot_name, table_path, stabilized)
+    harness = KINDS[kind if stabilized else kind + OPEN_LOOP]
+    spec = PERTURBATIONS[kind]
 
     def play(value: float) -> Trial:
-        balance = BalanceLoop.of(robot) if stabilized else None
-        outcome = play_perturbed(robot, tables, kind, value, balance)
+        result = harness.play(robot, tables, {spec.parameter: spec.si(value)}, 0)
+        outcome = judge(result, tables)
         return Trial(
             value,
             outcome.fell,
@@ -247,7 +251,7 @@ def _value(value: float, unit: str) -> str:
 
 def _held(sweep: Sweep) -> str:
     """What a sweep held: the hardest value, `>=` it when nothing fell, or where the first fell."""
-    unit = KINDS[sweep.kind].unit
+    unit = PERTURBATIONS[sweep.kind].unit
     held, first = sweep.held, sweep.first_fall
     if held is None:
         return f"falls at {_value(first.value, unit)}" if first is not None else "-"
@@ -276,7 +280,7 @@ def format_sweeps(sweeps: list[Sweep]) -> str:
                     verdict = f"{BAR[kind].text}: {'met' if sweep.meets_bar else 'NOT met'}"
                     first = sweep.first_fall
                     if first is not None and not sweep.meets_bar:
-                        verdict += f" (at {_value(first.value, KINDS[kind].unit)}: {first.reason})"
+                        verdict += f" (at {_value(first.value, PERTURBATIONS[kind].unit)}: {first.reason})"
             lines.append(f"  {kind:<18} {cells[0]:>20} {cells[1]:>20}   {verdict}")
     return "\n".join(lines)
 
@@ -287,7 +291,7 @@ def sweeps_to_json(sweeps: list[Sweep]) -> list[dict[str, object]]:
         {
             "table": s.table,
             "kind": s.kind,
-            "unit": KINDS[s.kind].unit,
+            "unit": PERTURBATIONS[s.kind].unit,
             "stabilized": s.stabilized,
             "held": s.held,
             "meets_bar": s.meets_bar,

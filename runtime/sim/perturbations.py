@@ -1,9 +1,14 @@
 """Perturbations of a MuJoCo run, one at a time, for robustness sweeps (`gaitlab robustness`).
 
-`runtime.sim.perturbation_kinds.KINDS` names each perturbation with its unit, its nominal value (no
-perturbation) and the direction in which it gets harder. `play_perturbed` builds the scene with the perturbation, plays the tables
-through the project's `Player` (with or without the stabilizer) and says whether the robot fell:
-the supervisor's FALL, or an end more than `FALL_DISTANCE_M` or `FALL_HEADING_RAD` off the plan.
+`runtime.sim.perturbation_kinds.PERTURBATIONS` names each perturbation with its unit, its nominal
+value (no perturbation), the direction in which it gets harder and its SI parameter.
+`play_perturbed` builds the scene with the perturbation and plays the tables through the project's
+`Player` (with or without the stabilizer); `judge` says whether the robot fell: the supervisor's
+FALL, or an end more than `FALL_DISTANCE_M` or `FALL_HEADING_RAD` off the plan.
+
+`KINDS` is this module as a perturbation harness of `gaitlab.robustness` (its Monte Carlo
+interface): every perturbation with the stabilizer on under its own name, and open loop as
+`<name>_open_loop`, each with its one SI parameter.
 
 Floor tilt is simulated by tilting gravity in the scene (the floor's frame), with the IMU's
 orientation reported against the true vertical; pushes act on the torso for `PUSH_S` from the
@@ -15,7 +20,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import mujoco
@@ -29,6 +34,7 @@ from runtime.robot.model import Robot
 from runtime.robot.side import Side
 from runtime.safety import SafetyState
 from runtime.sim.mujoco_backend import MujocoSim
+from runtime.sim.perturbation_kinds import PERTURBATIONS
 from runtime.sim.robot_scene import build_scene
 from runtime.table import JointTable
 
@@ -148,8 +154,8 @@ def _quat_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def _tilt(kind: str, value: float) -> tuple[np.ndarray, np.ndarray]:
     """(gravity in the scene [m/s²], quaternion scene → true world) for a floor tilt `kind` of
-    `value` [deg]; the robot walks along the scene's x."""
-    angle = math.radians(value)
+    `value` [rad]; the robot walks along the scene's x."""
+    angle = value
     axis = {
         "floor_uphill": (0.0, -1.0, 0.0),
         "floor_downhill": (0.0, 1.0, 0.0),
@@ -176,14 +182,14 @@ def _tilt(kind: str, value: float) -> tuple[np.ndarray, np.ndarray]:
 def perturbed_model(
     robot: Robot, tables: list[JointTable], kind: str, value: float, ramp_rows: int
 ) -> mujoco.MjModel:
-    """The scene with perturbation `kind` at `value` (in `KINDS[kind].unit`)."""
+    """The scene with perturbation `kind` at `value` (its SI parameter, `PERTURBATIONS[kind].parameter`)."""
     spec = build_scene(robot)
     if kind == "box" and value > 0:
         _, stop, stance = middle_single_support(tables, ramp_rows)
         pose = _row_pose(tables, ramp_rows, stop + 1, 1 - stance)
         corners = robot.contact_corners_in_sole_m(Side.LEFT)
         half = (corners.max(axis=0) - corners.min(axis=0))[:2] / 2 + BOX_MARGIN_M
-        height = value / 1000.0
+        height = value
         yaw = math.atan2(pose[1, 0], pose[0, 0])
         spec.worldbody.add_geom(
             name="perturbation_box",
@@ -202,7 +208,7 @@ def perturbed_model(
         model.body_mass[1:] *= value
         model.body_inertia[1:] *= value
     elif kind == "torso_com_forward":
-        model.body_ipos[base, 0] += value / 1000.0
+        model.body_ipos[base, 0] += value
     elif kind == "friction":
         model.geom_friction[:, 0] *= value
     elif kind == "torque":
@@ -222,8 +228,9 @@ def play_perturbed(
     value: float,
     balance: BalanceLoop | None,
     seed: int = 0,
-) -> Outcome:
-    """Play `tables` in MuJoCo under perturbation `kind` = `value`; `balance` None plays open loop."""
+) -> PlaybackResult:
+    """Play `tables` in MuJoCo under perturbation `kind` = `value` (SI); `balance` None plays open
+    loop; `seed` draws the joint-angle noise. The run stops at the supervisor's first safe state."""
     period = robot.control_period_s
     ramp_rows = round(RAMP_S / period)
     model = perturbed_model(robot, tables, kind, value, ramp_rows)
@@ -231,8 +238,8 @@ def play_perturbed(
     rotation = _tilt(kind, value)[1] if kind.startswith("floor_") else np.array([1.0, 0.0, 0.0, 0.0])
     backend = PerturbedBackend(
         sim,
-        delay_steps=round(value / 1000.0 / period) if kind == "delay" else 0,
-        noise_rad=math.radians(value) if kind == "joint_noise" else 0.0,
+        delay_steps=round(value / period) if kind == "delay" else 0,
+        noise_rad=value if kind == "joint_noise" else 0.0,
         quat_scene_to_world_wxyz=rotation,
         seed=seed,
     )
@@ -241,8 +248,7 @@ def play_perturbed(
     if kind.startswith("push_") and value > 0:
         each_period = _pusher(sim, robot, tables, kind, value, ramp_rows)
 
-    result = player.play(tables, ground_truth=sim.ground_truth, each_period=each_period, stop_when_safe=True)
-    return judge(result, tables)
+    return player.play(tables, ground_truth=sim.ground_truth, each_period=each_period, stop_when_safe=True)
 
 
 def _pusher(
@@ -290,3 +296,31 @@ def judge(result: PlaybackResult, tables: list[JointTable]) -> Outcome:
     if heading > FALL_HEADING_RAD:
         return Outcome(True, f"ended {math.degrees(heading):.0f} deg off the plan", distance, heading, result)
     return Outcome(False, "", distance, heading, result)
+
+
+@dataclass(frozen=True)
+class PerturbationKind:
+    """One kind of this harness (`gaitlab.robustness`'s interface): its SI parameter, and one MuJoCo
+    playback under it, stabilized or open loop."""
+
+    kind: str
+    stabilized: bool
+
+    @property
+    def parameters(self) -> tuple[str, ...]:
+        return (PERTURBATIONS[self.kind].parameter,)
+
+    def play(
+        self, robot: Robot, tables: list[JointTable], parameters: Mapping[str, float], seed: int
+    ) -> PlaybackResult:
+        balance = BalanceLoop.of(robot) if self.stabilized else None
+        return play_perturbed(robot, tables, self.kind, float(parameters[self.parameters[0]]), balance, seed)
+
+
+OPEN_LOOP = "_open_loop"
+"""Suffix of the open-loop kinds in `KINDS`."""
+KINDS: dict[str, PerturbationKind] = {
+    **{name: PerturbationKind(name, True) for name in PERTURBATIONS},
+    **{name + OPEN_LOOP: PerturbationKind(name, False) for name in PERTURBATIONS},
+}
+"""The harness: every perturbation stabilized (its name) and open loop (`<name>_open_loop`)."""

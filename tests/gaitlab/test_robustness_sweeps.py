@@ -1,0 +1,92 @@
+"""`gaitlab robustness` sweeps: the bracketing against a known threshold, the perturbation specs and
+their errors, the harness's kinds (stabilized and open loop, one SI parameter each), and bad input
+at the command line (exit 2, a message naming it, no output file)."""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import pytest
+
+from gaitlab.robustness import BAR, BISECTIONS, Sweep, Trial, bracket, parse_perturbations
+from runtime.errors import InputError
+from runtime.robot.model import Robot
+from runtime.sim.perturbation_kinds import PERTURBATIONS
+from runtime.sim.perturbations import KINDS, OPEN_LOOP
+from runtime.table import encode_table
+from tests.rendering import run_gaitlab
+from tests.runtime.tables import synthetic_table
+
+
+def _falls_beyond(threshold: float, harder: float) -> object:
+    def play(value: float) -> Trial:
+        return Trial(value, harder * (value - threshold) > 0, "", 0.0, 0.0)
+
+    return play
+
+
+@pytest.mark.parametrize(("kind", "threshold"), [("push_forward", 47.0), ("torque", 0.63), ("box", 11.2)])
+def test_bracket_finds_the_threshold_within_its_resolution(kind: str, threshold: float) -> None:
+    spec = PERTURBATIONS[kind]
+    harder = math.copysign(1.0, spec.step)
+    trials = bracket(spec, _falls_beyond(threshold, harder))  # type: ignore[arg-type]
+    sweep = Sweep("t", kind, True, trials)
+    held, fell = sweep.held, sweep.first_fall
+    assert held is not None and fell is not None
+    assert harder * (held - threshold) <= 0 < harder * (fell.value - threshold)
+    # the doubling ends at its first fall; that last step is then halved BISECTIONS times
+    first_fall = next(i for i, t in enumerate(trials) if t.fell)
+    before = trials[first_fall - 1].value if first_fall else spec.nominal
+    last_step = abs(trials[first_fall].value - before)
+    assert len(trials) == first_fall + 1 + BISECTIONS
+    assert abs(fell.value - held) == pytest.approx(last_step / 2**BISECTIONS)
+
+
+def test_a_sweep_stops_at_the_limit_when_nothing_falls() -> None:
+    spec = PERTURBATIONS["delay"]
+    trials = bracket(spec, _falls_beyond(math.inf, 1.0))  # type: ignore[arg-type]
+    assert trials[-1].value == spec.limit and not any(t.fell for t in trials)
+
+
+def test_perturbation_specs() -> None:
+    assert list(parse_perturbations([])) == list(BAR)
+    assert parse_perturbations(["box=2,4.5", "delay"]) == {"box": [2.0, 4.5], "delay": None}
+    assert set(parse_perturbations(["all"])) == set(PERTURBATIONS)
+    for spec, message in [
+        ("boxx=2", "unknown kind 'boxx' (did you mean 'box'?)"),
+        ("box=-1", "expected a finite magnitude >= 0 [mm], found '-1'"),
+        ("delay=nan", "found 'nan'"),
+        ("torque=inf", "found 'inf'"),
+    ]:
+        with pytest.raises(InputError, match=re.escape(message)):
+            parse_perturbations([spec])
+
+
+def test_the_harness_has_every_kind_stabilized_and_open_loop_with_one_si_parameter() -> None:
+    assert set(KINDS) == set(PERTURBATIONS) | {name + OPEN_LOOP for name in PERTURBATIONS}
+    for name, spec in PERTURBATIONS.items():
+        assert KINDS[name].stabilized and not KINDS[name + OPEN_LOOP].stabilized
+        assert KINDS[name].parameters == KINDS[name + OPEN_LOOP].parameters == (spec.parameter,)
+        assert spec.si(spec.nominal + spec.step) * spec.per_si == pytest.approx(spec.nominal + spec.step)
+    assert PERTURBATIONS["box"].si(10.0) == pytest.approx(0.010)
+    assert PERTURBATIONS["floor_uphill"].si(4.0) == pytest.approx(math.radians(4.0))
+    assert PERTURBATIONS["delay"].si(8.0) == pytest.approx(0.008)
+
+
+def test_bad_input_exits_2_naming_it(tmp_path: Path, tulip: Robot) -> None:
+    out = tmp_path / "out.json"
+    table = synthetic_table(tulip, 0.5)
+    table.metadata["robot_model_sha256"] = "f" * 64  # another robot's model
+    foreign = tmp_path / "foreign.table.npz"
+    foreign.write_bytes(encode_table(table))
+    for arguments, message in [
+        ([str(foreign)], "robot_model_sha256"),
+        ([str(foreign), "--perturbation", "wind=3"], "unknown kind 'wind'"),
+        ([str(foreign), "--perturbation", "box=-3"], "found '-3'"),
+    ]:
+        done = run_gaitlab("robustness", *arguments, "--json", str(out), timeout_s=120)
+        assert done.returncode == 2, done.stderr
+        assert message in done.stderr and "Traceback" not in done.stderr
+        assert not out.exists()
