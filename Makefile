@@ -22,7 +22,7 @@ $(SYSTEM_STAMP): $(STAMP)
 
 $(STAMP): pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[dev]'
+	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[dev,ray]'
 	touch $(STAMP)
 
 demo: setup
@@ -38,9 +38,10 @@ typecheck: setup
 unit: setup $(SYSTEM_STAMP)
 	$(BIN)/python -m pytest -q
 
-# The shipped gaits must keep their margins: check them all, then export every table.
+# The shipped gaits must keep their margins and walk in MuJoCo as planned: check them all (--simulate),
+# then export every table.
 gaits: setup
-	$(BIN)/gaitlab check gaits/ --jobs 2 --no-progress
+	$(BIN)/gaitlab check gaits/ --simulate --jobs 2 --no-progress
 	$(BIN)/gaitlab export gaits/ --out build/tables --jobs 2 --no-progress
 	$(BIN)/gaitlab retime gaits/ --out build/tables
 

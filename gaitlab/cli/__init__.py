@@ -24,6 +24,7 @@ from gaitlab.cli import (
     robustness,
     schema,
     sim_server,
+    sweep,
     view,
 )
 from gaitlab.cli.exit_codes import EXIT_BAD_INPUT
@@ -36,6 +37,7 @@ COMMANDS = (
     schema,
     check,
     export,
+    sweep,
     retime,
     optimize,
     play,

@@ -1,17 +1,21 @@
-"""`gaitlab robustness TABLE... [--perturbation KIND[=VALUES]] [--jobs N] [--json OUT]`: each table
-played in MuJoCo under single perturbations swept in magnitude until it falls, open loop and with the
-stabilizer (docs/balance.md). Exit 1 when a stabilized sweep misses its bar, 2 for bad input."""
+"""`gaitlab robustness TABLE...`: each table played in MuJoCo under perturbations, open loop and with
+the stabilizer (docs/balance.md, docs/monte-carlo.md).
+
+Sweeps (default): `[--perturbation KIND[=VALUES]] [--mode both|open-loop|stabilized]`, one
+perturbation at a time stepped until the table fails; exit 1 when a stabilized sweep misses its bar.
+Monte Carlo: `--trials N --perturbations SET.yaml [--seed S]`, survival rates with 95 % Wilson
+intervals (`gaitlab.cli.montecarlo`). Both run on `--executor local|ray` with `--jobs`; 2 for bad input."""
 
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from gaitlab.cli.common import Subcommands, add_jobs_argument
 from gaitlab.cli.exit_codes import EXIT_CHECK_FAILED, EXIT_OK
+from gaitlab.cli.montecarlo import add_monte_carlo_arguments, run_monte_carlo
 from gaitlab.errors import UsageError
 
 if TYPE_CHECKING:
@@ -23,10 +27,10 @@ MODES = {"both": (False, True), "open-loop": (False,), "stabilized": (True,)}
 def register(commands: Subcommands) -> None:
     parser = commands.add_parser(
         "robustness",
-        help="sweep perturbations in MuJoCo until the robot falls, open loop vs stabilized",
+        help="perturbed MuJoCo playbacks, open loop vs stabilized: sweeps until a fall, or Monte Carlo (--trials)",
     )
     parser.add_argument(
-        "tables", nargs="+", type=Path, metavar="TABLE", help="joint tables, each swept alone"
+        "tables", nargs="+", type=Path, metavar="TABLE", help="joint tables, each played alone"
     )
     parser.add_argument("--robot", default="tulip")
     parser.add_argument(
@@ -34,48 +38,55 @@ def register(commands: Subcommands) -> None:
         action="append",
         default=[],
         metavar="KIND[=VALUES]",
-        help="a kind to sweep, or KIND=V1,V2 to play only those values; 'bar' (default): the issue-14 set; 'all'",
+        help="sweeps: a kind to sweep, or KIND=V1,V2 to play only those values (the kind's unit); "
+        "'bar' (default): issue 14's set; 'all'",
     )
     parser.add_argument(
-        "--mode", choices=list(MODES), default="both", help="which controllers (default: both)"
+        "--mode", choices=list(MODES), default="both", help="sweeps: which controllers (default: both)"
     )
-    add_jobs_argument(parser, "sweeps run in parallel (worker processes)", 1)
+    add_jobs_argument(parser, "worker processes (--executor local)", 1)
     parser.add_argument(
-        "--json", type=Path, metavar="OUT", help="write every trial as JSON (the report reads it)"
+        "--json", type=Path, metavar="OUT", help="write every sweep point (or survival row) as JSON"
     )
+    add_monte_carlo_arguments(parser)
     parser.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from gaitlab.executor import LocalExecutor
+    from gaitlab import strict_json
+    from gaitlab.cli.common import executor_from
     from gaitlab.files import write_atomically
-    from gaitlab.robustness import format_sweeps, parse_perturbations, run_sweeps, sweeps_to_json
-    from runtime.balance.loop import BalanceLoop
+    from gaitlab.robustness import SweepTask, format_sweeps, parse_perturbations, run_sweeps, sweeps_to_json
+    from runtime.balance.loop import BalanceLoop, check_playable
     from runtime.robot.model import load_robot
     from runtime.table_validation import load_sequence
 
-    kinds = parse_perturbations(args.perturbation)
     if args.jobs < 1:
         raise UsageError(f"--jobs: expected a number of workers >= 1, found {args.jobs}")
+    kinds = parse_perturbations(args.perturbation)
     robot = load_robot(args.robot)
-    for path in args.tables:  # refuse a bad or foreign table before any worker starts
-        load_sequence([path], robot, robot.control_period_s)
+    tables = [load_sequence([path], robot, robot.control_period_s)[0] for path in args.tables]
+    if args.trials:
+        return run_monte_carlo(args, args.tables)
     modes = MODES[args.mode]
-    if True in modes:
-        BalanceLoop.of(robot)  # the robot must have a stabilizer section
+    if True in modes:  # refuse what the stabilizer cannot play before any worker starts
+        BalanceLoop.of(robot)
+        check_playable(tables)
+    tasks = [
+        SweepTask(args.robot, str(table.metadata["gait"]), path.read_bytes(), kind, stabilized, values)
+        for path, table in zip(args.tables, tables, strict=True)
+        for kind, values in ((k, None if v is None else tuple(v)) for k, v in kinds.items())
+        for stabilized in modes
+    ]
 
     def progress(done: int, total: int, sweep: Sweep) -> None:
         mode = "stabilized" if sweep.stabilized else "open loop"
-        print(
-            f"  [{done}/{total}] {sweep.table} {sweep.kind} {mode}: holds {sweep.held} ({len(sweep.trials)} runs)",
-            file=sys.stderr,
-        )
+        print(f"  [{done}/{total}] {sweep.table} {sweep.kind} {mode}: holds {sweep.held}", file=sys.stderr)
 
-    executor = LocalExecutor(args.jobs)
-    sweeps = run_sweeps(args.robot, args.tables, kinds, modes, executor, progress)
-    print(format_sweeps(sweeps))
+    sweeps = run_sweeps(executor_from(args, "spawn"), tasks, progress)
+    print(format_sweeps(sweeps), end="")
     if args.json is not None:
-        write_atomically(args.json, json.dumps(sweeps_to_json(sweeps), indent=1).encode())
+        write_atomically(args.json, (strict_json.dumps(sweeps_to_json(sweeps), indent=1) + "\n").encode())
         print(f"wrote {args.json}")
     missed = [s for s in sweeps if s.stabilized and s.meets_bar is False]
     return EXIT_CHECK_FAILED if missed else EXIT_OK

@@ -10,6 +10,9 @@ import math
 from dataclasses import dataclass
 
 DEG_PER_RAD = 180.0 / math.pi
+OPEN_LOOP = "_open_loop"
+"""The harness's (`runtime.sim.perturbations.KINDS`) name of a kind played open loop: `<kind>_open_loop`;
+the stabilized one is `<kind>`."""
 
 
 @dataclass(frozen=True)

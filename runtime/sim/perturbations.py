@@ -3,8 +3,8 @@
 `runtime.sim.perturbation_kinds.PERTURBATIONS` names each perturbation with its unit, its nominal
 value (no perturbation), the direction in which it gets harder and its SI parameter.
 `play_perturbed` builds the scene with the perturbation and plays the tables through the project's
-`Player` (with or without the stabilizer); `judge` says whether the robot fell: the supervisor's
-FALL, or an end more than `FALL_DISTANCE_M` or `FALL_HEADING_RAD` off the plan.
+`Player` (with or without the stabilizer), stopping at the supervisor's first safe state; gaitlab
+judges the result (`gaitlab.robustness.outcome_of`).
 
 `KINDS` is this module as a perturbation harness of `gaitlab.robustness` (its Monte Carlo
 interface): every perturbation with the stabilizer on under its own name, and open loop as
@@ -28,36 +28,18 @@ import numpy as np
 
 from runtime.backend import JointCommand, RobotState
 from runtime.balance.loop import BalanceLoop
-from runtime.playback import planned_displacement
 from runtime.player import RAMP_S, PlaybackResult, Player
 from runtime.robot.model import Robot
 from runtime.robot.side import Side
-from runtime.safety import SafetyState
 from runtime.sim.mujoco_backend import MujocoSim
-from runtime.sim.perturbation_kinds import PERTURBATIONS
+from runtime.sim.perturbation_kinds import OPEN_LOOP, PERTURBATIONS
 from runtime.sim.robot_scene import build_scene
 from runtime.table import JointTable
 
 PUSH_S = 0.1
 """Duration of a push [s]."""
-FALL_DISTANCE_M = 0.10
-"""An end further than this from the planned displacement counts as a fall [m]."""
-FALL_HEADING_RAD = math.radians(15.0)
-"""An end heading further than this from the planned one counts as a fall [rad]."""
 BOX_MARGIN_M = 0.005
 """The box is larger than the foot's contact rectangle by this on every side [m]."""
-
-
-@dataclass(frozen=True)
-class Outcome:
-    """What one perturbed run did."""
-
-    fell: bool
-    reason: str
-    """Why it counts as a fall ('' when it did not)."""
-    distance_error_m: float
-    heading_error_rad: float
-    result: PlaybackResult
 
 
 def middle_single_support(tables: list[JointTable], ramp_rows: int) -> tuple[int, int, int]:
@@ -280,24 +262,6 @@ def _pusher(
     return each_period
 
 
-def judge(result: PlaybackResult, tables: list[JointTable]) -> Outcome:
-    """Did the run fail: a safe state of the supervisor (FALL or any other), or an end off the planned
-    displacement or heading. A run stopped at its first safe state has no end to compare."""
-    dx, dy, dyaw = planned_displacement(tables)
-    got = result.displacement_xy_m
-    distance = math.inf if got is None else float(math.hypot(got[0] - dx, got[1] - dy))
-    heading = abs(math.remainder(result.heading_change_rad - dyaw, 2 * math.pi))
-    if result.safety_events:
-        event = result.safety_events[0]
-        reason = "FALL" if event.state is SafetyState.FALL else f"{event.state.value}: {event.detail}"
-        return Outcome(True, reason, distance, heading, result)
-    if distance > FALL_DISTANCE_M:
-        return Outcome(True, f"ended {distance:.2f} m off the plan", distance, heading, result)
-    if heading > FALL_HEADING_RAD:
-        return Outcome(True, f"ended {math.degrees(heading):.0f} deg off the plan", distance, heading, result)
-    return Outcome(False, "", distance, heading, result)
-
-
 @dataclass(frozen=True)
 class PerturbationKind:
     """One kind of this harness (`gaitlab.robustness`'s interface): its SI parameter, and one MuJoCo
@@ -317,8 +281,6 @@ class PerturbationKind:
         return play_perturbed(robot, tables, self.kind, float(parameters[self.parameters[0]]), balance, seed)
 
 
-OPEN_LOOP = "_open_loop"
-"""Suffix of the open-loop kinds in `KINDS`."""
 KINDS: dict[str, PerturbationKind] = {
     **{name: PerturbationKind(name, True) for name in PERTURBATIONS},
     **{name + OPEN_LOOP: PerturbationKind(name, False) for name in PERTURBATIONS},

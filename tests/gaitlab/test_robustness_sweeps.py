@@ -6,23 +6,24 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
 
-from gaitlab.robustness import BAR, BISECTIONS, Sweep, Trial, bracket, parse_perturbations
+from gaitlab.robustness import BAR, BISECTIONS, Sweep, SweepPoint, TrialOutcome, bracket, parse_perturbations
 from runtime.errors import InputError
 from runtime.robot.model import Robot
-from runtime.sim.perturbation_kinds import PERTURBATIONS
-from runtime.sim.perturbations import KINDS, OPEN_LOOP
+from runtime.sim.perturbation_kinds import OPEN_LOOP, PERTURBATIONS
+from runtime.sim.perturbations import KINDS
 from runtime.table import encode_table
 from tests.rendering import run_gaitlab
 from tests.runtime.tables import synthetic_table
 
 
-def _falls_beyond(threshold: float, harder: float) -> object:
-    def play(value: float) -> Trial:
-        return Trial(value, harder * (value - threshold) > 0, "", 0.0, 0.0)
+def _falls_beyond(threshold: float, harder: float) -> Callable[[float], SweepPoint]:
+    def play(value: float) -> SweepPoint:
+        return SweepPoint(value, TrialOutcome(harder * (value - threshold) > 0, 0.0, 0.0))
 
     return play
 
@@ -31,13 +32,13 @@ def _falls_beyond(threshold: float, harder: float) -> object:
 def test_bracket_finds_the_threshold_within_its_resolution(kind: str, threshold: float) -> None:
     spec = PERTURBATIONS[kind]
     harder = math.copysign(1.0, spec.step)
-    trials = bracket(spec, _falls_beyond(threshold, harder))  # type: ignore[arg-type]
+    trials = bracket(spec, _falls_beyond(threshold, harder))
     sweep = Sweep("t", kind, True, trials)
-    held, fell = sweep.held, sweep.first_fall
+    held, fell = sweep.held, sweep.first_failure
     assert held is not None and fell is not None
     assert harder * (held - threshold) <= 0 < harder * (fell.value - threshold)
     # the doubling ends at its first fall; that last step is then halved BISECTIONS times
-    first_fall = next(i for i, t in enumerate(trials) if t.fell)
+    first_fall = next(i for i, t in enumerate(trials) if t.failed)
     before = trials[first_fall - 1].value if first_fall else spec.nominal
     last_step = abs(trials[first_fall].value - before)
     assert len(trials) == first_fall + 1 + BISECTIONS
@@ -46,8 +47,8 @@ def test_bracket_finds_the_threshold_within_its_resolution(kind: str, threshold:
 
 def test_a_sweep_stops_at_the_limit_when_nothing_falls() -> None:
     spec = PERTURBATIONS["delay"]
-    trials = bracket(spec, _falls_beyond(math.inf, 1.0))  # type: ignore[arg-type]
-    assert trials[-1].value == spec.limit and not any(t.fell for t in trials)
+    trials = bracket(spec, _falls_beyond(math.inf, 1.0))
+    assert trials[-1].value == spec.limit and not any(t.failed for t in trials)
 
 
 def test_perturbation_specs() -> None:
@@ -90,3 +91,14 @@ def test_bad_input_exits_2_naming_it(tmp_path: Path, tulip: Robot) -> None:
         assert done.returncode == 2, done.stderr
         assert message in done.stderr and "Traceback" not in done.stderr
         assert not out.exists()
+
+
+def test_a_run_ending_off_the_plan_fails_with_its_reason() -> None:
+    off = SweepPoint(5.0, TrialOutcome(False, 0.12, 0.0))
+    turned = SweepPoint(5.0, TrialOutcome(False, 0.01, math.radians(20.0)))
+    fell = SweepPoint(5.0, TrialOutcome(True, 0.01, 0.0, "fall at 3.20 s: torso tilt 60 deg"))
+    fine = SweepPoint(5.0, TrialOutcome(False, 0.09, math.radians(14.0)))
+    assert off.failed and off.reason == "ended 0.12 m off the plan"
+    assert turned.failed and turned.reason == "ended 20 deg off the plan"
+    assert fell.failed and "torso tilt" in fell.reason
+    assert not fine.failed and fine.reason == ""
