@@ -61,7 +61,7 @@ def dynamic_checks(analysis: GaitAnalysis, required_margin_m: float) -> list[Che
                 f"edge {margin.edge_index[int(np.argmin(margin.margin_m))]}",
             )
         )
-    mu = robot.description.ground_friction_coefficient
+    mu = robot.ground_friction_coefficient
     force = analysis.force_contact_in_stance_N
     ratio = np.where(force[:, 2] > 0, np.hypot(force[:, 0], force[:, 1]) / (mu * force[:, 2]), np.inf)
     k = int(np.argmax(ratio))

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from runtime.robot.model import Robot, leg_joint_names
+from runtime.robot.model import Robot
 from runtime.robot.side import SIDES
 
 
@@ -44,7 +44,7 @@ class MeasuredKinematics:
         self._v_index = np.array([model.joints[model.getJointId(n)].idx_v for n in robot.joint_names])
         self._sole = [model.getFrameId(robot.sole_frame(side)) for side in SIDES]
         self._leg_columns = [
-            np.array([model.joints[model.getJointId(n)].idx_v for n in leg_joint_names(side)])
+            np.array([model.joints[model.getJointId(n)].idx_v for n in robot.leg_joints(side)])
             for side in SIDES
         ]
         self.position_com_in_base_m = np.zeros(3)

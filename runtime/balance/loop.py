@@ -27,7 +27,7 @@ from runtime.balance.kinematics import MeasuredKinematics, rotation_of_tilt
 from runtime.balance.plan import BalancePlan
 from runtime.errors import ConfigurationError, InputError
 from runtime.joint_control import GravitySource
-from runtime.robot.model import Robot, leg_joint_names
+from runtime.robot.model import Robot
 from runtime.robot.side import SIDES
 from runtime.robot.stabilizer_config import StabilizerConfig
 from runtime.table import JointTable
@@ -101,9 +101,12 @@ class BalanceLoop:
         self.compliant_kp, self.compliant_kd = compliant_gains(robot, config)
         self.stiff_kp, self.stiff_kd = robot.kp_Nm_per_rad.copy(), robot.kd_Nms_per_rad.copy()
         self.kp, self.kd = self.compliant_kp.copy(), self.compliant_kd.copy()
-        self._legs = [np.array([robot.joint_index(n) for n in leg_joint_names(side)]) for side in SIDES]
+        self._legs = [np.array([robot.joint_index(n) for n in robot.leg_joints(side)]) for side in SIDES]
         self._ankles = [
-            (robot.joint_index(f"{side}_ankle_pitch"), robot.joint_index(f"{side}_ankle_roll"))
+            (
+                robot.joint_index(robot.leg_joint(side, "ankle_pitch")),
+                robot.joint_index(robot.leg_joint(side, "ankle_roll")),
+            )
             for side in SIDES
         ]
         self.delta_q_rad = np.zeros(robot.nq)
@@ -125,7 +128,7 @@ class BalanceLoop:
     @classmethod
     def of(cls, robot: Robot) -> BalanceLoop:
         """The balance loop of `robot` from its robot.yaml; InputError if it has no `stabilizer` section."""
-        config = robot.description.stabilizer
+        config = robot.stabilizer
         if config is None:
             raise InputError.single(
                 robot.folder / "robot.yaml",

@@ -182,7 +182,7 @@ def perturbed_model(
             rgba=[0.6, 0.4, 0.2, 1],
         )
     model = spec.compile()
-    base = model.body(robot.description.base_link).id
+    base = model.body(robot.base_link).id
     if kind == "torso_mass":
         model.body_mass[base] *= value
         model.body_inertia[base] *= value
@@ -250,7 +250,7 @@ def _pusher(
         "push_stance_side": toward_stance,
         "push_swing_side": -toward_stance,
     }[kind]
-    body = sim.model.body(robot.description.base_link).id
+    body = sim.model.body(robot.base_link).id
     applied = sim.data.xfrc_applied
 
     def each_period(k: int, state: RobotState) -> None:

@@ -109,7 +109,7 @@ def test_attitude_estimator_tracks_mujocos_attitude_over_a_walk_with_noise(
     stabilized_walk: tuple[list[JointTable], PlaybackResult, _Recorder], tulip: Robot
 ) -> None:
     tables, _, recorder = stabilized_walk
-    config = tulip.description.stabilizer
+    config = tulip.stabilizer
     assert config is not None
     period = tulip.control_period_s
     plan = BalancePlan.of(tables, round(RAMP_S / period), period)
