@@ -1,4 +1,5 @@
-"""`gaitlab play TABLE...`: joint tables played at 1 kHz (PD + feed-forward, with the balance stabilizer unless --no-stabilizer), in MuJoCo or
+"""`gaitlab play TABLE...`: joint tables played at 1 kHz (PD + feed-forward, with the balance stabilizer
+where it can run, `--no-stabilizer` for open loop), in MuJoCo or
 over the UDP hardware link; prints what the robot did. Exit 1 on a fall or a safety event."""
 
 from __future__ import annotations
@@ -50,6 +51,14 @@ def register(commands: Subcommands) -> None:
         "each tick, or off (PD only)",
     )
     play.add_argument(
+        "--stabilizer",
+        dest="stabilizer",
+        action="store_true",
+        default=None,
+        help="close the balance loop, or exit 2 saying why it cannot (default: on where it can: a robot "
+        "with a stabilizer section, version-2 tables, the table's feed-forward; else open loop, said so)",
+    )
+    play.add_argument(
         "--no-stabilizer",
         dest="stabilizer",
         action="store_false",
@@ -70,10 +79,12 @@ def run(args: argparse.Namespace) -> int:
     gravity = GravitySource(args.feedforward)
     for table in tables:
         feedforward_column(table, gravity)  # refuses a source the table lacks before anything moves
-    if args.stabilizer:
-        from runtime.balance.loop import check_playable
+    from runtime.balance.loop import check_playable, unplayable
 
-        check_playable(tables, gravity)
+    if args.stabilizer:
+        check_playable(robot, tables, gravity)
+    open_loop_because = unplayable(robot, tables, gravity) if args.stabilizer is None else None
+    stabilizer = args.stabilizer is True or (args.stabilizer is None and open_loop_because is None)
     if args.backend == "udp":
         from runtime.link.auth import load_key
         from runtime.link.udp_backend import UdpBackend
@@ -86,14 +97,16 @@ def run(args: argparse.Namespace) -> int:
             key=load_key(args.key_file) if args.key_file is not None else None,
         )
         try:
-            result = play_on(robot, backend, tables, args.duration, gravity, stabilizer=args.stabilizer)
+            result = play_on(robot, backend, tables, args.duration, gravity, stabilizer=stabilizer)
         finally:
             backend.close()
     else:
         from runtime.sim.playback import play_on_mujoco
 
-        result = play_on_mujoco(robot, tables, args.duration, gravity, args.stabilizer)
+        result = play_on_mujoco(robot, tables, args.duration, gravity, stabilizer)
     print(format_result(result, tables))
+    if open_loop_because is not None:
+        print(f"  stabilizer         off (open loop): {open_loop_because}")
     if args.record is not None:
         from gaitlab.present.rerun.playback import record_playback
 

@@ -32,7 +32,7 @@ def register(commands: Subcommands) -> None:
     parser.add_argument(
         "tables", nargs="+", type=Path, metavar="TABLE", help="joint tables, each played alone"
     )
-    parser.add_argument("--robot", default="tulip")
+    parser.add_argument("--robot", help="robot name or folder (default: the one the tables were made for)")
     parser.add_argument(
         "--perturbation",
         action="append",
@@ -57,23 +57,23 @@ def run(args: argparse.Namespace) -> int:
     from gaitlab.cli.common import executor_from
     from gaitlab.files import write_atomically
     from gaitlab.robustness import SweepTask, format_sweeps, parse_perturbations, run_sweeps, sweeps_to_json
-    from runtime.balance.loop import BalanceLoop, check_playable
+    from runtime.balance.loop import check_playable
     from runtime.robot.model import load_robot
-    from runtime.table_validation import load_sequence
+    from runtime.table_validation import load_sequence, robot_of_tables
 
     if args.jobs < 1:
         raise UsageError(f"--jobs: expected a number of workers >= 1, found {args.jobs}")
     kinds = parse_perturbations(args.perturbation)
-    robot = load_robot(args.robot)
+    robot_name = str(args.robot or robot_of_tables(args.tables))
+    robot = load_robot(robot_name)
     tables = [load_sequence([path], robot, robot.control_period_s)[0] for path in args.tables]
     if args.trials:
         return run_monte_carlo(args, args.tables)
     modes = MODES[args.mode]
     if True in modes:  # refuse what the stabilizer cannot play before any worker starts
-        BalanceLoop.of(robot)
-        check_playable(tables)
+        check_playable(robot, tables)
     tasks = [
-        SweepTask(args.robot, str(table.metadata["gait"]), path.read_bytes(), kind, stabilized, values)
+        SweepTask(robot_name, str(table.metadata["gait"]), path.read_bytes(), kind, stabilized, values)
         for path, table in zip(args.tables, tables, strict=True)
         for kind, values in ((k, None if v is None else tuple(v)) for k, v in kinds.items())
         for stabilized in modes

@@ -141,7 +141,7 @@ class BalanceLoop:
         """Prepare a run of `tables` (the player's reference has `ramp_rows` rows before them).
 
         Raises `ConfigurationError` for a table without the inverse dynamics (`check_playable`)."""
-        check_playable(tables)
+        check_playable(self.robot, tables)
         self.plan = BalancePlan.of(tables, ramp_rows, self.period_s)
         self.stabilizer.reset()
         self.estimator.reset(state.quat_torso_to_world_wxyz)
@@ -314,22 +314,34 @@ class BalanceLoop:
         return None
 
 
-def check_playable(tables: list[JointTable], source: GravitySource = GravitySource.TABLE) -> None:
-    """Raise `ConfigurationError` unless the stabilizer can play `tables` with the feed-forward from
-    `source`: its compliant gains need the table's inverse dynamics (format version 2), and its plan
-    the table's per-sole contact forces and centres of pressure."""
+def unplayable(
+    robot: Robot, tables: list[JointTable], source: GravitySource = GravitySource.TABLE
+) -> str | None:
+    """Why the stabilizer cannot play `tables` on `robot` with the feed-forward from `source`, or None:
+    it needs robot.yaml's `stabilizer` section, the table's inverse dynamics for its compliant gains
+    and the per-sole contact forces and centres of pressure for its plan (format version 2)."""
+    if robot.stabilizer is None:
+        return f"robot '{robot.name}' has no stabilizer section in its robot.yaml"
     if source not in (GravitySource.TABLE, GravitySource.INVERSE_DYNAMICS):
-        raise ConfigurationError(
-            f"the stabilizer plays with the table's inverse dynamics, not the '{source.value}' feed-forward: "
-            "use --feedforward table or inverse_dynamics, or --no-stabilizer"
+        return (
+            f"the stabilizer plays with the table's inverse dynamics, not the '{source.value}' feed-forward"
         )
     for table in tables:
         if not table.has_inverse_dynamics:
-            raise ConfigurationError(
+            return (
                 f"table '{table.metadata.get('gait')}' is format version {table.format_version}: the stabilizer "
-                "needs its inverse dynamics and planned contact forces (version 2); export it again, or "
-                "play it with --no-stabilizer"
+                "needs its inverse dynamics and planned contact forces (version 2); export it again"
             )
+    return None
+
+
+def check_playable(
+    robot: Robot, tables: list[JointTable], source: GravitySource = GravitySource.TABLE
+) -> None:
+    """Raise `ConfigurationError` with `unplayable`'s reason when there is one."""
+    reason = unplayable(robot, tables, source)
+    if reason is not None:
+        raise ConfigurationError(f"{reason} (or play open loop: --no-stabilizer)")
 
 
 def _row(plan: BalancePlan, k: int) -> PlanRow:

@@ -207,3 +207,22 @@ def test_a_sensor_fault_turns_the_stabilizer_off_with_finite_commands(
     assert np.array_equal(balance.kp, tulip.kp_Nm_per_rad) and np.array_equal(
         balance.kd, tulip.kd_Nms_per_rad
     )
+
+
+def test_play_runs_open_loop_where_the_stabilizer_cannot_and_says_why(
+    tmp_path: Path, tulip: Robot, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from gaitlab.cli import main
+    from runtime.table import encode_table
+    from tests.runtime.tables import synthetic_table
+
+    version_1 = tmp_path / "stand.table.npz"
+    version_1.write_bytes(encode_table(synthetic_table(tulip, 0.3)))
+    assert main(["play", str(version_1)]) == 0
+    out = capsys.readouterr().out
+    assert "stabilizer         off (open loop): table 'synthetic' is format version 1" in out
+    assert main(["play", str(version_1), "--stabilizer"]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and "format version 1" in captured.err and "--no-stabilizer" in captured.err
+    assert main(["play", str(version_1), "--no-stabilizer"]) == 0
+    assert "stabilizer" not in capsys.readouterr().out
