@@ -204,7 +204,8 @@ class _Buffers:
 
 
 class Player:
-    """Runs tables on a backend with PD + gravity compensation, guarded and supervised."""
+    """Runs tables on a backend with PD + a feed-forward, guarded and supervised; with a `BalanceLoop`
+    each row is corrected by the stabilizer first (docs/balance.md)."""
 
     def __init__(
         self,
@@ -240,7 +241,8 @@ class Player:
         Without `start` the backend is reset to the standing posture and a `RAMP_S` ramp leads to the
         first row; with `start` (the last state of a previous run) the robot plays on from where it is,
         with a `CONTINUE_RAMP_S` ramp. `joint_targets_rad` (joint index → angle [rad]) points joints the
-        tables do not move, the head, to targets over `JOINT_MOVE_S`."""
+        tables do not move, the head, to targets over `JOINT_MOVE_S`. `stop_when_safe` ends the run at
+        the supervisor's first safe state (a robustness trial needs no more of it)."""
         period = self.backend.period_s
         state, reference = self._start(tables, start, joint_targets_rad)
         if self.balance is not None:
