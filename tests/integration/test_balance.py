@@ -226,3 +226,24 @@ def test_play_runs_open_loop_where_the_stabilizer_cannot_and_says_why(
     assert captured.out == "" and "format version 1" in captured.err and "--no-stabilizer" in captured.err
     assert main(["play", str(version_1), "--no-stabilizer"]) == 0
     assert "stabilizer" not in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(("kind", "value"), [("push_swing_side", 40.0), ("delay", 6.0)])
+def test_the_stabilizer_survives_a_perturbation_open_loop_does_not(
+    kind: str, value: float, exported_tables: Path, tulip: Robot
+) -> None:
+    """Through the robustness harness (`runtime.sim.perturbations.KINDS`) and its judge: a 40 N push
+    toward the swing side mid single support, or 6 ms of control delay, fells the open-loop walk and
+    not the stabilized one (docs/balance.md has the thresholds of the longer walks)."""
+    from gaitlab.robustness import outcome_of
+    from runtime.sim.perturbation_kinds import OPEN_LOOP, PERTURBATIONS
+    from runtime.sim.perturbations import KINDS
+
+    tables = load_sequence([exported_tables / f"{WALK}.table.npz"], tulip, tulip.control_period_s)
+    spec = PERTURBATIONS[kind]
+    parameters = {spec.parameter: spec.si(value)}
+    open_loop = outcome_of(KINDS[kind + OPEN_LOOP].play(tulip, tables, parameters, 0), tables)
+    stabilized = outcome_of(KINDS[kind].play(tulip, tables, parameters, 0), tables)
+    print(f"{kind} {value:g}: open loop {open_loop}, stabilized {stabilized}")
+    assert not open_loop.survived
+    assert stabilized.survived
