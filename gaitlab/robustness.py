@@ -1,5 +1,6 @@
-"""Monte Carlo robustness: how often a table survives perturbations drawn at random, with a 95 %
-Wilson interval per gait and per perturbation.
+"""Robustness in MuJoCo, the library of `gaitlab robustness`: how often a table survives
+perturbations drawn at random (Monte Carlo, a 95 % Wilson interval per gait and per perturbation),
+and how much of one perturbation it survives (sweeps, issue 14's thresholds, at the end).
 
 The perturbations themselves are a harness's (issue 14's, in `runtime/sim/`, which imports nothing of
 gaitlab). This module takes them through one small interface, stable for harnesses to implement:
@@ -26,7 +27,7 @@ import importlib
 import math
 import tempfile
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Annotated, Literal, Protocol
 
@@ -38,6 +39,7 @@ from runtime.config import FieldPath, PositiveReal, Real, StrictModel, YamlDocum
 from runtime.errors import InputError, did_you_mean
 from runtime.player import PlaybackResult
 from runtime.robot.model import Robot
+from runtime.sim.perturbation_kinds import OPEN_LOOP, PERTURBATIONS, Kind
 from runtime.table import JointTable
 
 Z_95 = 1.959963984540054
@@ -272,19 +274,25 @@ class TrialResult:
     outcome: TrialOutcome
 
 
-def run_batch(batch: TrialBatch) -> list[TrialResult]:
-    """Play every trial of `batch` (in this process; a worker of any executor)."""
+def table_of(robot_name: str, gait: str, data: bytes) -> tuple[Robot, JointTable]:
+    """The robot and a table shipped as its file's bytes, validated as the player would (a worker's)."""
     from runtime.robot.model import load_robot
     from runtime.table import read_table
     from runtime.table_validation import check_sequence, validate_table
 
-    robot = load_robot(batch.robot)
+    robot = load_robot(robot_name)
     with tempfile.TemporaryDirectory(prefix="gaitlab-trial-") as folder:
-        path = Path(folder) / f"{batch.gait}.table.npz"
-        path.write_bytes(batch.table)
+        path = Path(folder) / f"{gait}.table.npz"
+        path.write_bytes(data)
         table = read_table(path)
         validate_table(table, robot, path, robot.control_period_s)
         check_sequence([(path, table)], robot, robot.control_period_s)
+    return robot, table
+
+
+def run_batch(batch: TrialBatch) -> list[TrialResult]:
+    """Play every trial of `batch` (in this process; a worker of any executor)."""
+    robot, table = table_of(batch.robot, batch.gait, batch.table)
     kinds = harness_kinds(batch.harness)
     return [
         TrialResult(
@@ -348,3 +356,250 @@ def run_trials(
     from gaitlab.executor import run_all
 
     return [result for batch in run_all(executor, run_batch, tasks, progress) for result in batch]
+
+
+# Sweeps: one perturbation at a time, stepped in magnitude until the table no longer survives
+# (`runtime.sim.perturbation_kinds` gives each kind's display unit, nominal value, first step and
+# limit). A sweep doubles its step away from nominal until a trial fails (or the limit is reached),
+# then bisects `BISECTIONS` times between the last value held and the first that failed; with
+# explicit values (`KIND=V1,V2,...`) only those are played. One sweep is one executor task.
+
+BISECTIONS = 3
+"""Bisection steps between the last value held and the first that failed."""
+
+
+@dataclass(frozen=True)
+class Bar:
+    """What issue 14 asks the stabilizer to hold of one perturbation (in the kind's display unit)."""
+
+    value: float
+    text: str
+
+
+BAR: dict[str, Bar] = {
+    "push_swing_side": Bar(60.0, ">= 60 N"),
+    "push_stance_side": Bar(60.0, ">= 60 N"),
+    "push_forward": Bar(150.0, ">= 150 N"),
+    "push_backward": Bar(150.0, ">= 150 N"),
+    "delay": Bar(8.0, ">= 8 ms"),
+    "box": Bar(10.0, ">= 10 mm"),
+    "floor_uphill": Bar(4.0, ">= 4 deg"),
+    "floor_downhill": Bar(4.0, ">= 4 deg"),
+    "floor_roll_left": Bar(4.0, ">= 4 deg"),
+    "floor_roll_right": Bar(4.0, ">= 4 deg"),
+    "torque": Bar(0.7, "<= 0.7x"),
+}
+"""The bar of every perturbation it names; `--perturbation bar` (the default) sweeps these."""
+
+
+@dataclass(frozen=True)
+class SweepPoint:
+    """One played value (the kind's display unit) and how the run ended."""
+
+    value: float
+    outcome: TrialOutcome
+
+    @property
+    def failed(self) -> bool:
+        return not self.outcome.survived
+
+    @property
+    def reason(self) -> str:
+        o = self.outcome
+        if o.fell or o.detail:
+            return o.detail or "FALL"
+        if o.displacement_error_m > MAX_DISPLACEMENT_ERROR_M:
+            return f"ended {o.displacement_error_m:.2f} m off the plan"
+        return f"ended {math.degrees(abs(o.heading_error_rad)):.0f} deg off the plan" if self.failed else ""
+
+
+@dataclass
+class Sweep:
+    """The points of one (table, kind, stabilized or open loop) and what they say."""
+
+    table: str
+    kind: str
+    stabilized: bool
+    points: list[SweepPoint] = field(default_factory=list)
+
+    def _harder(self, point: SweepPoint) -> float:
+        spec = PERTURBATIONS[self.kind]
+        return math.copysign(1.0, spec.step) * (point.value - spec.nominal)
+
+    @property
+    def held(self) -> float | None:
+        """Hardest value held with no easier value failing (None when even the easiest played failed)."""
+        held = None
+        for point in sorted(self.points, key=self._harder):
+            if point.failed:
+                break
+            held = point.value
+        return held
+
+    @property
+    def first_failure(self) -> SweepPoint | None:
+        failures = [p for p in self.points if p.failed]
+        return min(failures, key=self._harder) if failures else None
+
+    @property
+    def meets_bar(self) -> bool | None:
+        """Whether the hardest value held reaches the bar (None for a kind without one)."""
+        bar, held = BAR.get(self.kind), self.held
+        if bar is None:
+            return None
+        return (
+            held is not None
+            and math.copysign(1.0, PERTURBATIONS[self.kind].step) * (held - bar.value) >= -1e-9
+        )
+
+
+def parse_perturbations(specs: Sequence[str]) -> dict[str, list[float] | None]:
+    """`KIND` (swept), `KIND=V1,V2` (those values, display units), `bar` or `all` → kind → values
+    (None: sweep). InputError naming the spec for an unknown kind or a negative or non-finite value."""
+    chosen: dict[str, list[float] | None] = {}
+    for spec in specs or ["bar"]:
+        name, _, values_text = spec.partition("=")
+        name = name.strip()
+        if name in ("all", "bar") and not values_text:
+            for kind in PERTURBATIONS if name == "all" else BAR:
+                chosen.setdefault(kind, None)
+            continue
+        if name not in PERTURBATIONS:
+            raise InputError.single(
+                Path("--perturbation"),
+                f"unknown kind '{name}'{did_you_mean(name, PERTURBATIONS)}; expected one of "
+                f"{', '.join(PERTURBATIONS)}, bar, all",
+                field=spec,
+            )
+        chosen[name] = (
+            None if not values_text else [_magnitude(name, t, spec) for t in values_text.split(",")]
+        )
+    return chosen
+
+
+def _magnitude(kind: str, text: str, spec: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not math.isfinite(value) or value < 0:
+        raise InputError.single(
+            Path("--perturbation"),
+            f"{kind}: expected a finite magnitude >= 0 [{PERTURBATIONS[kind].unit}], found '{text}'",
+            field=spec,
+        )
+    return value
+
+
+@dataclass(frozen=True)
+class SweepTask:
+    """One sweep to run (picklable; the table travels as its file's bytes, workers read no file)."""
+
+    robot: str
+    gait: str
+    table: bytes
+    kind: str
+    stabilized: bool
+    values: tuple[float, ...] | None
+    harness: str = DEFAULT_HARNESS
+
+
+def run_sweep(task: SweepTask) -> Sweep:
+    """The points of one task (a worker's job)."""
+    robot, table = table_of(task.robot, task.gait, task.table)
+    harness = harness_kinds(task.harness)[task.kind if task.stabilized else task.kind + OPEN_LOOP]
+    spec = PERTURBATIONS[task.kind]
+
+    def play(value: float) -> SweepPoint:
+        result = harness.play(robot, [table], {spec.parameter: spec.si(value)}, 0)
+        return SweepPoint(value, outcome_of(result, [table]))
+
+    points = [play(v) for v in task.values] if task.values is not None else bracket(spec, play)
+    return Sweep(task.gait, task.kind, task.stabilized, points)
+
+
+def bracket(spec: Kind, play: Callable[[float], SweepPoint]) -> list[SweepPoint]:
+    """Double the step away from nominal until a failure (or the limit), then bisect `BISECTIONS` times."""
+    points: list[SweepPoint] = []
+    held, step = spec.nominal, spec.step
+    while True:
+        value = held + step
+        value = min(value, spec.limit) if step > 0 else max(value, spec.limit)
+        points.append(play(value))
+        if points[-1].failed:
+            failed_at = value
+            break
+        if value == spec.limit:
+            return points
+        held, step = value, 2 * step
+    for _ in range(BISECTIONS):
+        value = 0.5 * (held + failed_at)
+        points.append(play(value))
+        if points[-1].failed:
+            failed_at = value
+        else:
+            held = value
+    return points
+
+
+def run_sweeps(
+    executor: Executor,
+    tasks: Sequence[SweepTask],
+    progress: Callable[[int, int, Sweep], None] | None = None,
+) -> list[Sweep]:
+    """Every sweep of `tasks` on `executor`, in task order."""
+    from gaitlab.executor import run_all
+
+    return run_all(executor, run_sweep, tasks, progress)
+
+
+def _shown(value: float, unit: str) -> str:
+    return f"{value:g}x" if unit == "x" else f"{value:g} {unit}"
+
+
+def _held(sweep: Sweep) -> str:
+    """What a sweep held: the hardest value, `>=` it when nothing failed, or where the first failed."""
+    unit = PERTURBATIONS[sweep.kind].unit
+    held, first = sweep.held, sweep.first_failure
+    if held is None:
+        return f"fails at {_shown(first.value, unit)}" if first is not None else "-"
+    return f">= {_shown(held, unit)}" if first is None else _shown(held, unit)
+
+
+def format_sweeps(sweeps: list[Sweep]) -> str:
+    """One table per gait: each kind with what open loop and the stabilizer hold, and the bar."""
+    lines: list[str] = []
+    for table in dict.fromkeys(s.table for s in sweeps):
+        lines.append(table)
+        lines.append(f"  {'perturbation':<18} {'open loop holds':>20} {'stabilized holds':>20}   bar")
+        for kind in dict.fromkeys(s.kind for s in sweeps if s.table == table):
+            cells, verdict = [], ""
+            for stabilized in (False, True):
+                found = [s for s in sweeps if (s.table, s.kind, s.stabilized) == (table, kind, stabilized)]
+                cells.append(_held(found[0]) if found else "-")
+                if found and stabilized and kind in BAR:
+                    sweep, first = found[0], found[0].first_failure
+                    verdict = f"{BAR[kind].text}: {'met' if sweep.meets_bar else 'NOT met'}"
+                    if first is not None and not sweep.meets_bar:
+                        verdict += f" (at {_shown(first.value, PERTURBATIONS[kind].unit)}: {first.reason})"
+            lines.append(f"  {kind:<18} {cells[0]:>20} {cells[1]:>20}   {verdict}")
+    return "\n".join(lines) + "\n"
+
+
+def sweeps_to_json(sweeps: list[Sweep]) -> list[dict[str, object]]:
+    """The sweeps as plain data (`--json`)."""
+    return [
+        {
+            "table": s.table,
+            "kind": s.kind,
+            "unit": PERTURBATIONS[s.kind].unit,
+            "stabilized": s.stabilized,
+            "held": s.held,
+            "meets_bar": s.meets_bar,
+            "points": [
+                {"value": p.value, "survived": not p.failed, "reason": p.reason, **asdict(p.outcome)}
+                for p in s.points
+            ],
+        }
+        for s in sweeps
+    ]

@@ -18,6 +18,7 @@ from pydantic import Field, StrictInt
 from runtime.config import NonNegativeReal, PositiveReal, Real, StrictModel, Vector2
 from runtime.robot.default_gains import ZMP_EXCURSION_M
 from runtime.robot.side import Side
+from runtime.robot.stabilizer_config import StabilizerConfig
 
 LIMIT_AGREEMENT = 0.02
 """Largest relative difference allowed between URDF effort/velocity and the derived limits."""
@@ -123,6 +124,11 @@ class RobotDescription(StrictModel):
         default=0.6,
         description="Coulomb friction coefficient μ between the soles and the ground that dynamic gaits "
         "may rely on: the tangential contact force stays within μ times the normal force.",
+    )
+    stabilizer: StabilizerConfig | None = Field(
+        default=None,
+        description="Balance stabilizer: compliant gains, feedback gains and limits (docs/balance.md); "
+        "none: open-loop playback only.",
     )
 
 

@@ -30,6 +30,7 @@ from runtime.config import NonNegativeReal, PositiveReal, Real, StrictModel, Vec
 from runtime.robot.default_gains import STIFFNESS_OVER_GRAVITY, ZMP_EXCURSION_M
 from runtime.robot.description import Encoders, Motor
 from runtime.robot.side import Side
+from runtime.robot.stabilizer_config import StabilizerConfig
 
 LEG_ROLES = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
 """The six roles of a leg's joints, in the robot's joint order."""
@@ -201,6 +202,11 @@ class RobotDescriptionV2(StrictModel):
         default=0.6,
         description="Coulomb friction coefficient μ between the soles and the ground that dynamic gaits "
         "may rely on: the tangential contact force stays within μ times the normal force.",
+    )
+    stabilizer: StabilizerConfig | None = Field(
+        default=None,
+        description="Balance stabilizer: compliant gains, feedback gains and limits (docs/balance.md); "
+        "none: open-loop playback only.",
     )
 
     def joint_order(self) -> list[str]:

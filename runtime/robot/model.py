@@ -88,6 +88,8 @@ class Robot:
         self.required_static_margin_m = float(d.required_static_margin_m)
         self.required_zmp_margin_m = float(d.required_zmp_margin_m)
         self.ground_friction_coefficient = float(d.ground_friction_coefficient)
+        self.stabilizer = d.stabilizer
+        """robot.yaml's `stabilizer` section (None: this robot plays open loop only)."""
         self.warnings = resolved.warnings
         self.model_hash = model_sha256(resolved)
 
