@@ -193,8 +193,8 @@ class StrategyParameters:
     kick_tolerance_m: tuple[float, float] = (0.05, 0.045)
     """How far (x, y) the ball may be from the kick point."""
     kick_heading_tolerance_rad: float = math.radians(10)
-    kick_distance_m: float = 1.3
-    """How far a kick sends the ball (TULip's MuJoCo kick: 1.35 m), for where the head looks during it."""
+    kick_distance_m: float = 1.6
+    """How far a kick sends the ball (TULip's MuJoCo kick: 1.60 m), for where the head looks during it."""
     feet_keep_out_m: tuple[float, float] = (0.2, 0.24)
     """Half length and half width of the box in R the feet cover (TULip: 0.2 × 0.1 m soles at y = ±0.09),
     grown by the ball's radius less 1 cm: a ball centre inside it is under or against the feet [m]."""
