@@ -35,8 +35,9 @@ lint: setup
 typecheck: setup
 	$(BIN)/mypy gaitlab controllers runtime
 
+# Two workers: the suite is CPU-bound, and CI has 2 cores (pytest alone runs it serially).
 unit: setup $(SYSTEM_STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n 2
 
 # The shipped gaits must keep their margins and walk in MuJoCo as planned: check them all (--simulate),
 # then export every table.
