@@ -35,9 +35,10 @@ lint: setup
 typecheck: setup
 	$(BIN)/mypy gaitlab controllers runtime
 
-# Two workers: the suite is CPU-bound, and CI has 2 cores (pytest alone runs it serially).
+# Two workers: the suite is CPU-bound, and CI has 2 cores (pytest alone runs it serially). Tests marked
+# xdist_group("ray") run on one worker, one at a time.
 unit: setup $(SYSTEM_STAMP)
-	$(BIN)/python -m pytest -q -n 2
+	$(BIN)/python -m pytest -q -n 2 --dist loadgroup
 
 # The shipped gaits must keep their margins and walk in MuJoCo as planned: check them all (--simulate),
 # then export every table.

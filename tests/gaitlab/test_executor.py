@@ -17,6 +17,9 @@ from gaitlab.executor import Executor, LocalExecutor, WorkerLostError, run_all
 from tests.gaitlab.tasks import Job, run
 from tests.paths import REPOSITORY
 
+pytestmark = pytest.mark.xdist_group("ray")
+"""Ray tests run one at a time under `pytest -n` (test_sweep_on_ray kills a Ray worker it sees)."""
+
 
 @pytest.fixture(scope="module")
 def ray_instance() -> Iterator[None]:

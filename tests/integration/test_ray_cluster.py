@@ -21,6 +21,9 @@ from tests.gaitlab.sweeps import (
 )
 from tests.gaitlab.tasks import Job, node
 
+pytestmark = pytest.mark.xdist_group("ray")
+"""Ray tests run one at a time under `pytest -n` (test_sweep_on_ray kills a Ray worker it sees)."""
+
 
 @pytest.fixture(scope="module")
 def cluster() -> Iterator[str]:

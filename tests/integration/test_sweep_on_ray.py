@@ -22,6 +22,9 @@ from gaitlab.sweep.spec import load_sweep
 from tests.gaitlab.sweeps import GRID, LIFTS, write_spec
 
 WORKER_TITLE = "ray::run_variant"
+
+pytestmark = pytest.mark.xdist_group("ray")
+"""One Ray test at a time under `pytest -n`: the killer below must only see this test's workers."""
 """The process title of a Ray worker while it runs a sweep's variant."""
 
 
@@ -50,11 +53,11 @@ def test_the_same_sweep_gives_identical_results_locally_and_on_ray(
 
 
 def _kill_one_worker(stop: threading.Event, killed: list[int]) -> None:
-    """SIGKILL the first Ray worker seen running a variant (after it has started its work)."""
+    """SIGKILL the first Ray worker seen running a variant, at once: a variant takes about 70 ms, so a
+    worker that is left to run on may have finished it (and then its variant is not run again)."""
     while not stop.is_set():
         for process in psutil.process_iter(["pid", "cmdline"]):
             if WORKER_TITLE in " ".join(process.info["cmdline"] or ()):
-                time.sleep(0.1)
                 process.kill()
                 killed.append(process.info["pid"])
                 return
