@@ -1,9 +1,10 @@
 """Robustness in MuJoCo, the library of `gaitlab robustness`: how often a table survives
 perturbations drawn at random (Monte Carlo, a 95 % Wilson interval per gait and per perturbation),
-and how much of one perturbation it survives (sweeps, issue 14's thresholds, at the end).
+and how much of one perturbation it survives (sweeps, and the balance acceptance thresholds of
+docs/balance.md, at the end).
 
-The perturbations themselves are a harness's (issue 14's, in `runtime/sim/`, which imports nothing of
-gaitlab). This module takes them through one small interface, stable for harnesses to implement:
+The perturbations themselves are a harness's (the shipped one is `runtime.sim.perturbations`, which
+imports nothing of gaitlab). This module takes them through one small interface, stable for harnesses to implement:
 
 - a harness is a module with a mapping `KINDS` (kind name -> `PerturbationKind`);
 - a `PerturbationKind` has `parameters` (the names of the values a trial draws, SI units and
@@ -370,7 +371,7 @@ BISECTIONS = 3
 
 @dataclass(frozen=True)
 class Bar:
-    """What issue 14 asks the stabilizer to hold of one perturbation (in the kind's display unit)."""
+    """What the balance acceptance set asks the stabilizer to hold of one perturbation (in the kind's display unit)."""
 
     value: float
     text: str

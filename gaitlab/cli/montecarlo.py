@@ -1,7 +1,7 @@
 """The Monte Carlo mode of `gaitlab robustness TABLE... --trials N --seed S --perturbations SET.yaml`:
 survival rate with a 95 % Wilson interval per gait and per perturbation, the trials on any executor.
 
-`gaitlab robustness` itself (the single-perturbation sweeps, issue 14) adds these arguments with
+`gaitlab robustness` itself (the single-perturbation sweeps) adds these arguments with
 `add_monte_carlo_arguments` and hands over to `run_monte_carlo` when `--trials` is given."""
 
 from __future__ import annotations

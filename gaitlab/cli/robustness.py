@@ -39,7 +39,7 @@ def register(commands: Subcommands) -> None:
         default=[],
         metavar="KIND[=VALUES]",
         help="sweeps: a kind to sweep, or KIND=V1,V2 to play only those values (the kind's unit); "
-        "'bar' (default): issue 14's set; 'all'",
+        "'bar' (default): the balance acceptance set (docs/balance.md); 'all'",
     )
     parser.add_argument(
         "--mode", choices=list(MODES), default="both", help="sweeps: which controllers (default: both)"

@@ -1,7 +1,7 @@
 """Speed against step length: a walk's phase file with its step length swept, each gait planned,
 checked and played in MuJoCo through the runtime, and held to the bars of a certified walk.
 
-The bars (issue 15): no fall and no safety event, the distance within 5 % of the planned one and the
+The bars of a certified walk: no fall and no safety event, the distance within 5 % of the planned one and the
 heading within 5° of the planned one, and no leg joint above 90 % of its torque limit at any
 control period (the torque the runtime sent: PD plus feed-forward). The mean speed is the distance
 walked in MuJoCo over the table's duration, start and stop included.

@@ -1,6 +1,6 @@
 """A team of kinematic robots and one ball: each robot has its own localization, world model and
 strategy, and they share poses and the ball through team messages over real UDP sockets on loopback
-(issue 17, part 3, kinematic only: no MuJoCo, no collisions).
+(kinematic only: no MuJoCo, no collisions).
 
 Each member is a `KinematicEpisode` (synthetic detections, table displacements plus noise). The team
 advances event by event: the member whose clock is furthest behind takes its next decision, on the ball

@@ -1,5 +1,5 @@
-"""Team play: which robot of the team goes to the ball and which covers (issue 17, part 3: its first
-piece; no episode plays two robots yet).
+"""Team play: which robot of the team goes to the ball and which covers (the kinematic team episode
+plays it; no MuJoCo episode plays two robots yet).
 
 Every robot decides alone, from its own estimates and its team-mates' latest messages
 (`runtime.soccer.team_message`): all of them run `assign_roles` on the same data (the poses and the

@@ -80,7 +80,9 @@ def test_a_killed_worker_loses_no_result(ray_instance: None, tmp_path: Path) -> 
     counts = Counter(json.loads(line)["index"] for line in lines)
     assert sorted(counts) == list(range(7)) and set(counts.values()) == {1}  # every variant exactly once
     assert [r["status"] for r in records] == ["pass"] * 7  # the killed worker's variant was run again
-    assert killed[0] not in {int(r["worker"].split(":")[1]) for r in records}
+    # The killed worker may have finished earlier variants (Ray reuses a worker), so its pid may be among
+    # the records; what it was running when killed is in them too, run again by another worker.
+    assert not psutil.pid_exists(killed[0])
 
 
 def test_monte_carlo_trials_on_ray_are_the_local_ones(ray_instance: None, tmp_path: Path) -> None:
