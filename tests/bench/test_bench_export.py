@@ -97,7 +97,7 @@ def _stages(path: Path, analyser: Analyser) -> dict[str, float]:
             lambda: analyser.analyse_joints(gait, analysis.trajectory, analysis.ik, analysis.qdd_rad_s2), 7
         ),
     }
-    for family in FAMILIES:
+    for family in FAMILIES[gait.stability]:
         stages[f"checks: {family.__name__}"] = median_s(lambda family=family: family(analysis, required), 7)  # type: ignore[misc]
     stages["build the table"] = median_s(lambda: build_table(analysis, report), 7)
     return stages
