@@ -98,7 +98,22 @@ class Camera(StrictModel):
     description: str = ""
 
 
-class RobotDescription(StrictModel):
+class GroundAndBalance(StrictModel):
+    """What both versions of robot.yaml say alike: the ground's friction and the balance stabilizer."""
+
+    ground_friction_coefficient: PositiveReal = Field(
+        default=0.6,
+        description="Coulomb friction coefficient μ between the soles and the ground that dynamic gaits "
+        "may rely on: the tangential contact force stays within μ times the normal force.",
+    )
+    stabilizer: StabilizerConfig | None = Field(
+        default=None,
+        description="Balance stabilizer: compliant gains, feedback gains and limits (docs/balance.md); "
+        "none: open-loop playback only.",
+    )
+
+
+class RobotDescription(GroundAndBalance):
     """Everything about a robot that its URDF does not say."""
 
     name: str = Field(pattern=r"^[a-z][a-z0-9_]*$", description="Robot name, as its folder is called.")
@@ -119,16 +134,6 @@ class RobotDescription(StrictModel):
     required_zmp_margin_m: NonNegativeReal = Field(
         default=ZMP_EXCURSION_M,
         description="ZMP margin a static gait's plan must keep [m] (version 2's field of the same name).",
-    )
-    ground_friction_coefficient: PositiveReal = Field(
-        default=0.6,
-        description="Coulomb friction coefficient μ between the soles and the ground that dynamic gaits "
-        "may rely on: the tangential contact force stays within μ times the normal force.",
-    )
-    stabilizer: StabilizerConfig | None = Field(
-        default=None,
-        description="Balance stabilizer: compliant gains, feedback gains and limits (docs/balance.md); "
-        "none: open-loop playback only.",
     )
 
 

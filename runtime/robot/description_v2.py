@@ -28,9 +28,8 @@ from pydantic import Field
 
 from runtime.config import NonNegativeReal, PositiveReal, Real, StrictModel, Vector2, Vector3
 from runtime.robot.default_gains import STIFFNESS_OVER_GRAVITY, ZMP_EXCURSION_M
-from runtime.robot.description import Encoders, Motor
+from runtime.robot.description import Encoders, GroundAndBalance, Motor
 from runtime.robot.side import Side
-from runtime.robot.stabilizer_config import StabilizerConfig
 
 LEG_ROLES = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
 """The six roles of a leg's joints, in the robot's joint order."""
@@ -167,7 +166,7 @@ class Gains(StrictModel):
     overrides: dict[str, Gain] = Field(default_factory=dict)
 
 
-class RobotDescriptionV2(StrictModel):
+class RobotDescriptionV2(GroundAndBalance):
     """robot.yaml, version 2."""
 
     version: Literal[2]
@@ -197,16 +196,6 @@ class RobotDescriptionV2(StrictModel):
         default=ZMP_EXCURSION_M,
         description="ZMP margin a gait's plan must keep [m]: the ZMP excursion the default gains are designed "
         "against (docs/robots.md), so that the played ZMP stays inside the feet.",
-    )
-    ground_friction_coefficient: PositiveReal = Field(
-        default=0.6,
-        description="Coulomb friction coefficient μ between the soles and the ground that dynamic gaits "
-        "may rely on: the tangential contact force stays within μ times the normal force.",
-    )
-    stabilizer: StabilizerConfig | None = Field(
-        default=None,
-        description="Balance stabilizer: compliant gains, feedback gains and limits (docs/balance.md); "
-        "none: open-loop playback only.",
     )
 
     def joint_order(self) -> list[str]:
