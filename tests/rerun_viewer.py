@@ -24,6 +24,8 @@ from typing import Any
 import numpy as np
 import pytest
 
+from tests.system_packages import apt_install
+
 LAVAPIPE_ICDS = (Path("/usr/share/vulkan/icd.d"), "lvp_icd")
 INSTALL_TIMEOUT_S = 900
 START_TIMEOUT_S = 60
@@ -37,19 +39,7 @@ def ensure_software_vulkan() -> None:
     folder, stem = LAVAPIPE_ICDS
     if folder.is_dir() and any(path.name.startswith(stem) for path in folder.iterdir()):
         return
-    if os.geteuid() != 0 or shutil.which("apt-get") is None:
-        pytest.skip("mesa-vulkan-drivers is not installed and cannot be (apt-get needs root)")
-    environment = {**os.environ, "DEBIAN_FRONTEND": "noninteractive"}
-    for command in (
-        ["apt-get", "update"],
-        ["apt-get", "install", "-y", "--no-install-recommends", "mesa-vulkan-drivers"],
-    ):
-        done = subprocess.run(
-            command, capture_output=True, text=True, env=environment, timeout=INSTALL_TIMEOUT_S
-        )
-        assert done.returncode == 0, (
-            f"{' '.join(command)} failed:\n{done.stdout[-2000:]}\n{done.stderr[-2000:]}"
-        )
+    apt_install("mesa-vulkan-drivers", INSTALL_TIMEOUT_S)
 
 
 def viewer_binary() -> Path:

@@ -21,6 +21,7 @@ from gaitlab.phases.load import load_gait
 from gaitlab.present.report.build import ReportResult, _unique_slugs, build_report, write_report
 from runtime.errors import InputError
 from tests.paths import REPOSITORY
+from tests.system_packages import apt_install
 
 SHIPPED = REPOSITORY / "gaits" / "tulip"
 GAITS = sorted(p.stem for p in SHIPPED.glob("*.yaml"))
@@ -300,19 +301,7 @@ def chromium() -> Path:
         return Path(found)
     if CHROMIUM.exists():
         return CHROMIUM
-    if os.geteuid() != 0 or shutil.which("apt-get") is None:
-        pytest.skip("chromium is not installed and cannot be (apt-get needs root)")
-    environment = {**os.environ, "DEBIAN_FRONTEND": "noninteractive"}
-    for command in (
-        ["apt-get", "update"],
-        ["apt-get", "install", "-y", "--no-install-recommends", "chromium"],
-    ):
-        done = subprocess.run(
-            command, capture_output=True, text=True, env=environment, timeout=CHROMIUM_INSTALL_TIMEOUT_S
-        )
-        assert done.returncode == 0, (
-            f"{' '.join(command)} failed:\n{done.stdout[-2000:]}\n{done.stderr[-2000:]}"
-        )
+    apt_install("chromium", CHROMIUM_INSTALL_TIMEOUT_S)
     assert CHROMIUM.exists(), "apt-get installed chromium but /usr/bin/chromium is missing"
     return CHROMIUM
 
