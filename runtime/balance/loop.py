@@ -168,7 +168,7 @@ class BalanceLoop:
         if self.faulted:
             self._fade_out(q_d, tau_Nm)
             return
-        self._measure(k, state)
+        self._measure(plan, k, state)
         row = plan.frame_yaw_rad[k] - (plan.frame_yaw_rad[k - 1] if k else 0.0)
         if row != 0.0:
             self.stabilizer.rotate_offsets(float(row))
@@ -182,15 +182,14 @@ class BalanceLoop:
             (self.contacts.in_contact[0], self.contacts.in_contact[1]),
             _row(plan, k),
         )
-        self._corrections(k, q_d, qd_d)
+        self._corrections(plan, k, q_d, qd_d)
         q_d += self.delta_q_rad
         tau_Nm += self.delta_tau_Nm
 
-    def _measure(self, k: int, state: RobotState) -> None:
+    def _measure(self, plan: BalancePlan, k: int, state: RobotState) -> None:
         """Attitude, kinematics and forces of this period into the stabilizer's inputs."""
-        assert self.plan is not None
         estimator = self.estimator
-        accel = self.plan.com_accel_in_world_m_s2[k]
+        accel = plan.com_accel_in_world_m_s2[k]
         estimator.update(
             state.gyro_rad_s,
             state.accel_m_s2,
@@ -232,18 +231,17 @@ class BalanceLoop:
             )
             self.contacts.update(j, self._force[j])
 
-    def _corrections(self, k: int, q_d: np.ndarray, qd_d: np.ndarray) -> None:
+    def _corrections(self, plan: BalancePlan, k: int, q_d: np.ndarray, qd_d: np.ndarray) -> None:
         """Each sole's offset through its leg's Jacobian into Δq; the ankle torques and the joint
         friction along the planned motion into Δτ."""
-        assert self.plan is not None
         stabilizer = self.stabilizer
         robot = self.robot
         np.tanh(qd_d / FRICTION_SPEED_RAD_S, out=self.delta_tau_Nm)
         self.delta_tau_Nm *= robot.friction_Nm
-        turn = self._yaw[0] - float(self.plan.sole_yaw_rad[k, 0])
+        turn = self._yaw[0] - float(plan.sole_yaw_rad[k, 0])
         c, s = math.cos(turn), math.sin(turn)
         twist = self._twist
-        self._swing_corrections(k, q_d)
+        self._swing_corrections(plan, k, q_d)
         for j, leg in enumerate(self.kinematics.legs):
             x, y, z = stabilizer.sole_offset_m[j]
             level = np.array([c * x - s * y, s * x + c * y, z])
@@ -255,14 +253,13 @@ class BalanceLoop:
             self.delta_tau_Nm[pitch] += stabilizer.ankle_torque_Nm[j, 0]
             self.delta_tau_Nm[roll] += stabilizer.ankle_torque_Nm[j, 1]
 
-    def _swing_corrections(self, k: int, q_d: np.ndarray) -> None:
+    def _swing_corrections(self, plan: BalancePlan, k: int, q_d: np.ndarray) -> None:
         """A swinging foot's pose relative to the stance sole as planned, whatever the stance leg's
         joints do (the stabilizer leans the body over the stance ankle): T_swing = T_stance,measured
         T_stance,planned⁻¹ T_swing,planned in B, ramped in over the first part of the swing and held,
         fading, after touchdown."""
-        assert self.plan is not None
-        contact = self.plan.contact[k]
-        progress = self.plan.swing_progress[k]
+        contact = plan.contact[k]
+        progress = plan.swing_progress[k]
         planned_poses = False
         for j in range(2):
             stance = 1 - j
