@@ -34,7 +34,8 @@ class KinematicModel:
     """Std of the true motion's error per metre walked (and per rad turned, in m)."""
     rotation_noise_per_rad: float = 0.05
     rotation_noise_per_m: float = 0.03
-    kick_distance_m: float = 1.3
+    kick_distance_m: float = 1.6
+    """How far the shipped kick rolls the ball in MuJoCo [m]."""
     kick_distance_sigma_m: float = 0.15
     kick_direction_sigma_rad: float = math.radians(5)
     kick_reach_m: tuple[float, float] = (0.08, 0.07)

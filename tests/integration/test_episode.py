@@ -37,7 +37,10 @@ def test_a_kick_at_the_foot_moves_the_ball_towards_the_heading(exported_tables: 
     )
     kick = next(p for p in primitives if p.name == "kick_right")
     assert episode.kick(kick) is None
-    assert 0.8 < episode.ball_m[0] < 1.9 and abs(episode.ball_m[1]) < 0.4
+    model = episode.model
+    moved = episode.ball_m - np.array([0.21, -0.09])
+    assert abs(np.hypot(*moved) - model.kick_distance_m) < 3 * model.kick_distance_sigma_m
+    assert abs(math.atan2(moved[1], moved[0])) < 3 * model.kick_direction_sigma_rad
     miss = next(p for p in primitives if p.name == "kick_left")  # the ball is now far from the left foot
     before = episode.ball_m.copy()
     episode.kick(miss)
