@@ -29,7 +29,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from gaitlab.analysis import Analyser, GaitAnalysis
-from gaitlab.ik import SIDES_BY_FLAG
 from gaitlab.model.dynamics import dynamics_of
 from gaitlab.model.per_robot import per_robot
 
@@ -102,12 +101,7 @@ def joint_torque(
     robot = analyser.robot
     torque = dynamics.rooted(q_rad, qd_rad_s, qdd_rad_s2, stance_is_left)
     rows = np.flatnonzero(both_feet_down)
-    q_leg, q_other = analyser.legs.split(q_rad[rows])
-    jacobian = np.empty((len(rows), 12, 12))
-    for is_left, _ in SIDES_BY_FLAG:
-        mine = np.flatnonzero(stance_is_left[rows] == is_left)
-        if len(mine):
-            (jacobian[mine],) = analyser.clik.jacobian_batches[is_left](q_leg[mine], q_other[mine])
+    jacobian = analyser.clik.jacobians(q_rad[rows], stance_is_left[rows])
     other_sole = np.concatenate([jacobian[:, 3:6], jacobian[:, 9:12]], axis=1)
     wrench = np.concatenate([split.force_other_N, split.moment_other_Nm], axis=1)
     legs = np.array([robot.joint_index(name) for name in robot.leg_joint_names])

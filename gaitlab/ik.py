@@ -249,13 +249,25 @@ class Clik:
             for is_left, side in SIDES_BY_FLAG
         }
 
-    def jacobian_singular_values(self, q_rad: np.ndarray, stance_is_left: np.ndarray) -> np.ndarray:
-        """(n, 12) singular values of the task Jacobian at joint vectors q (robot order), descending."""
+    def jacobians(self, q_rad: np.ndarray, stance_is_left: np.ndarray) -> np.ndarray:
+        """(n, 12, 12) task Jacobians at joint vectors q (robot order), each in its sample's stance frame."""
         q_leg, q_other = self.legs.split(q_rad)
-        values = np.empty((len(q_rad), 12))
+        jacobian = np.empty((len(q_rad), 12, 12))
         for is_left, _ in SIDES_BY_FLAG:
             rows = np.flatnonzero(stance_is_left == is_left)
             if len(rows):
-                (jacobian,) = self.jacobian_batches[is_left](q_leg[rows], q_other[rows])
-                values[rows] = np.linalg.svd(jacobian, compute_uv=False)
-        return values
+                (jacobian[rows],) = self.jacobian_batches[is_left](q_leg[rows], q_other[rows])
+        return jacobian
+
+    def smallest_singular_values(self, q_rad: np.ndarray, stance_is_left: np.ndarray) -> np.ndarray:
+        """(n,) smallest singular value of the task Jacobian at joint vectors q (robot order), as
+        √λ_min(JᵀJ): the symmetric eigenvalue solver takes half the time of the SVD. Rounding in JᵀJ
+        costs about ε‖J‖² / (2σ): 1e-12 relative at TULip's σ ≈ 0.03, 1e-9 at the 1e-3 floor of
+        `ik_conditioning`, and it floors values below ~1e-7 (far under that floor) at about that size."""
+        jacobian = self.jacobians(q_rad, stance_is_left)
+        gram = np.matmul(jacobian.transpose(0, 2, 1), jacobian)
+        return np.sqrt(np.maximum(np.linalg.eigvalsh(gram)[:, 0], 0.0))
+
+    def jacobian_singular_values(self, q_rad: np.ndarray, stance_is_left: np.ndarray) -> np.ndarray:
+        """(n, 12) singular values of the task Jacobian at joint vectors q (robot order), descending."""
+        return np.linalg.svd(self.jacobians(q_rad, stance_is_left), compute_uv=False)

@@ -62,8 +62,14 @@ class Posture:
         return self.vector[SWING_RPY]
 
     def transform_swing_to_stance(self) -> np.ndarray:
-        """4×4 pose of the swing sole in the stance sole frame."""
-        return transform(self.position_swing_in_stance_m, rpy_to_matrix(self.rpy_swing_in_stance_rad))
+        """4×4 pose of the swing sole in the stance sole frame (read-only: computed once per posture,
+        since every stage of the pipeline asks for the phases' foot poses again)."""
+        cached: np.ndarray | None = self.__dict__.get("_transform_swing_to_stance")
+        if cached is None:
+            cached = transform(self.position_swing_in_stance_m, rpy_to_matrix(self.rpy_swing_in_stance_rad))
+            cached.flags.writeable = False
+            object.__setattr__(self, "_transform_swing_to_stance", cached)
+        return cached
 
     def with_stance_swapped(self) -> Posture:
         """The same physical posture expressed with the other foot as stance (joint angles unchanged)."""

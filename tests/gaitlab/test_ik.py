@@ -108,3 +108,24 @@ def test_near_a_straight_knee_the_ik_reports_where_and_why(
     assert analysis.ik.lost_at is not None
     assert np.all(np.isfinite(analysis.ik.q_rad)) and np.abs(analysis.ik.q_rad).max() < np.pi  # no garbage
     assert not run_checks(analysis).passed
+
+
+def test_smallest_singular_values_match_the_svd(walk: tuple) -> None:
+    """σ_min from the Gram matrix's eigenvalues against numpy's SVD, on the walk and on rough postures
+    (random joint offsets of 0.3 rad): within its rounding bound, and 1e-9 relative from the check's
+    1e-3 floor up; at a straight knee, where the task Jacobian is singular, both are near zero."""
+    robot, trajectory, clik, solution = walk
+    rng = np.random.default_rng(3)
+    q = solution.q_rad[::10]
+    left = trajectory.stance_is_left[::10]
+    for name, postures in (("walk", q), ("rough", q + rng.normal(0.0, 0.3, q.shape))):
+        values = clik.jacobian_singular_values(postures, left)
+        exact, largest = values[:, -1], values[:, 0]
+        error = np.abs(clik.smallest_singular_values(postures, left) - exact)
+        # the Gram matrix rounds σ² by about ε σ_max², so σ by ε σ_max² / (2 σ)
+        assert np.all(error <= 4 * np.finfo(float).eps * largest**2 / exact), name
+        assert np.all(error[exact >= 1e-3] <= 1e-9 * exact[exact >= 1e-3]), name
+    straight = q[:1].copy()
+    straight[0, [robot.joint_index(robot.leg_joint(side, "knee")) for side in ("left", "right")]] = 0.0
+    assert clik.jacobian_singular_values(straight, left[:1])[0, -1] < 1e-6
+    assert clik.smallest_singular_values(straight, left[:1])[0] < 1e-6
