@@ -20,12 +20,13 @@ from gaitlab.ik import SIDES_BY_FLAG, Clik, IkSolution
 from gaitlab.model.compiled import CompiledBatch
 from gaitlab.model.per_robot import per_robot
 from gaitlab.model.stability import MarginSamples, SupportPolygon, margins, phase_polygons
-from gaitlab.model.zmp import ZmpSamples, zmp_model
+from gaitlab.model.zmp import zmp_model, zmp_samples
 from gaitlab.phases.gait import Gait
 from gaitlab.phases.load import gait_robot
 from gaitlab.phases.schema import Stability
 from gaitlab.phases.trajectory import DEFAULT_RATE_HZ, Trajectory, sample
 from runtime.robot.model import Robot
+from runtime.robot.side import Side
 
 if TYPE_CHECKING:
     from gaitlab.contact import PlannedContact
@@ -44,29 +45,61 @@ class Analyser:
         self.legs = self.clik.legs
         self.zmp = zmp_model(robot)
 
+    def _sample_outputs(self, side: Side) -> list[ca.SX]:
+        """The outputs of `sample_functions` on stance `side`, as expressions of `legs.inputs`."""
+        stance = self.legs.rooted_at(side)
+        left_leg, left_other = self.legs.left.gravity_torque
+        right_leg, right_other = self.legs.right.gravity_torque
+        (_, corners_swing) = stance.corners_function(*self.legs.inputs)
+        return [
+            stance.position_com_in_stance,
+            stance.position_swing_in_stance,
+            stance.rotation_swing_to_stance,
+            corners_swing,
+            left_leg,
+            left_other,
+            right_leg,
+            right_other,
+        ]
+
     @cached_property
     def sample_functions(self) -> dict[bool, CompiledBatch]:
         """Per stance (keyed by stance_is_left): (q_leg, q_other) → CoM, swing sole position, rotation
         and corners in the stance frame, and the gravity torques of both roots (leg, other)."""
+        return {
+            is_left: CompiledBatch(
+                ca.Function(
+                    f"{self.robot.name}_samples_{side}",
+                    self.legs.inputs,
+                    [ca.densify(o) for o in self._sample_outputs(side)],
+                )
+            )
+            for is_left, side in SIDES_BY_FLAG
+        }
+
+    @cached_property
+    def motion_functions(self) -> dict[bool, CompiledBatch]:
+        """Per stance (keyed by stance_is_left): (q_leg, qd_leg, qdd_leg, q_other) → the outputs of
+        `sample_functions`, then the ZMP, contact force and moment (`gaitlab.model.zmp`) and the joint
+        torques (τ_leg, τ_other) of the inverse dynamics rooted at the stance sole
+        (`gaitlab.model.dynamics`): one compiled pass per sample, in which the three share their
+        kinematics (a quarter fewer instructions than the three functions apart)."""
+        from gaitlab.model.dynamics import StanceInverseDynamics
+
         functions = {}
         for is_left, side in SIDES_BY_FLAG:
-            stance = self.legs.rooted_at(side)
-            left_leg, left_other = self.legs.left.gravity_torque
-            right_leg, right_other = self.legs.right.gravity_torque
-            (_, corners_swing) = stance.corners_function(*self.legs.inputs)
+            dynamics = StanceInverseDynamics(self.zmp, side)
             outputs = [
-                stance.position_com_in_stance,
-                stance.position_swing_in_stance,
-                stance.rotation_swing_to_stance,
-                corners_swing,
-                left_leg,
-                left_other,
-                right_leg,
-                right_other,
+                *self._sample_outputs(side),
+                dynamics.position_zmp_in_stance,
+                *dynamics.contact_wrench,
+                *dynamics.joint_torque,
             ]
             functions[is_left] = CompiledBatch(
                 ca.Function(
-                    f"{self.robot.name}_samples_{side}", self.legs.inputs, [ca.densify(o) for o in outputs]
+                    f"{self.robot.name}_motion_{side}",
+                    [self.legs.q_leg, self.zmp.qd_leg, self.zmp.qdd_leg, self.legs.q_other],
+                    [ca.densify(o) for o in ca.cse(outputs)],
                 )
             )
         return functions
@@ -91,38 +124,37 @@ class Analyser:
         return replace(analysis, contact=planned_contact(analysis))
 
     def analyse_joints(
-        self,
-        gait: Gait,
-        trajectory: Trajectory,
-        ik: IkSolution,
-        qdd_rad_s2: np.ndarray,
-        zmp: ZmpSamples | None = None,
+        self, gait: Gait, trajectory: Trajectory, ik: IkSolution, qdd_rad_s2: np.ndarray
     ) -> GaitAnalysis:
-        """Everything per sample for a joint trajectory (the CLIK's, or a retimed one) along `trajectory`;
-        `zmp`, the full-dynamics ZMP and contact wrench of that motion, when the caller has it already."""
+        """Everything per sample for a joint trajectory (the CLIK's, or a retimed one) along `trajectory`."""
         n = len(trajectory)
-        q_leg, q_other = self.legs.split(ik.q_rad)
+        q_leg, qd_leg, qdd_leg, q_other, left = self.zmp.leg_motion(
+            ik.q_rad, ik.qd_rad_s, qdd_rad_s2, trajectory.stance_is_left
+        )
         com = np.empty((n, 3))
         swing_position = np.empty((n, 3))
         swing_rotation = np.empty((n, 3, 3))
         swing_corners = np.empty((n, 4, 3))
         gravity = {side: np.empty((n, self.robot.nq)) for side in ("left", "right")}
+        zmp, force, moment = np.empty((n, 2)), np.empty((n, 3)), np.empty((n, 3))
+        torque = np.empty((n, self.robot.nq))
         for is_left, _ in SIDES_BY_FLAG:
-            rows = np.flatnonzero(trajectory.stance_is_left == is_left)
+            rows = np.flatnonzero(left == is_left)
             if len(rows) == 0:
                 continue
-            out = self.sample_functions[is_left](q_leg[rows], q_other[rows])
+            out = self.motion_functions[is_left](q_leg[rows], qd_leg[rows], qdd_leg[rows], q_other[rows])
             com[rows], swing_position[rows], swing_rotation[rows], swing_corners[rows] = out[:4]
             gravity["left"][rows] = self.legs.join(out[4], out[5])
             gravity["right"][rows] = self.legs.join(out[6], out[7])
+            zmp[rows], force[rows], moment[rows] = out[8:11]
+            torque[rows] = self.legs.join(out[11], out[12])
+        zmp_at = zmp_samples(zmp, force, moment, left)
         distance_stance = np.linalg.norm(com[:, :2], axis=1)
         distance_swing = np.linalg.norm(com[:, :2] - swing_position[:, :2], axis=1)
         distance_left = np.where(trajectory.stance_is_left, distance_stance, distance_swing)
         distance_right = np.where(trajectory.stance_is_left, distance_swing, distance_stance)
         alpha = right_support_weight(distance_left, distance_right)
         tau_gravity = gravity_blend(alpha[:, None], gravity["right"], gravity["left"])
-        if zmp is None:
-            zmp = self.zmp.evaluate(ik.q_rad, ik.qd_rad_s, qdd_rad_s2, trajectory.stance_is_left)
         polygons = phase_polygons(gait, self.robot)
         return GaitAnalysis(
             gait=gait,
@@ -138,14 +170,15 @@ class Analyser:
             alpha=alpha,
             tau_gravity_Nm=tau_gravity,
             qdd_rad_s2=qdd_rad_s2,
-            position_zmp_in_stance_m=zmp.position_zmp_in_stance,
-            force_contact_in_stance_N=zmp.force_contact_in_stance,
-            moment_contact_about_stance_origin_Nm=zmp.moment_contact_about_stance_origin,
+            position_zmp_in_stance_m=zmp_at.position_zmp_in_stance,
+            force_contact_in_stance_N=zmp_at.force_contact_in_stance,
+            moment_contact_about_stance_origin_Nm=zmp_at.moment_contact_about_stance_origin,
+            torque_rooted_at_stance_Nm=torque,
             polygons=polygons,
             static_margin=margins(com[:, :2], trajectory.phase_index, polygons),
             # no ZMP (the ground would have to pull, NaN) counts as far outside the polygon
             zmp_margin=margins(
-                np.nan_to_num(zmp.position_zmp_in_stance, nan=NO_ZMP_M), trajectory.phase_index, polygons
+                np.nan_to_num(zmp_at.position_zmp_in_stance, nan=NO_ZMP_M), trajectory.phase_index, polygons
             ),
         )
 
@@ -172,6 +205,9 @@ class GaitAnalysis:
     """(n, 3) the ground's whole force on the robot [N]."""
     moment_contact_about_stance_origin_Nm: np.ndarray
     """(n, 3) its moment about the stance sole origin [N·m]."""
+    torque_rooted_at_stance_Nm: np.ndarray
+    """(n, nq) rigid-body inverse dynamics with the stance sole fixed and carrying the whole robot (no
+    armature, no friction; `gaitlab.model.dynamics.InverseDynamics.rooted`) [N·m]."""
     polygons: list[SupportPolygon]
     static_margin: MarginSamples
     zmp_margin: MarginSamples

@@ -94,12 +94,17 @@ def joint_torque(
     stance_is_left: np.ndarray,
     both_feet_down: np.ndarray,
     split: WrenchSplit,
+    rooted_Nm: np.ndarray | None = None,
 ) -> np.ndarray:
     """(n, nq) joint torques [N·m], robot order, armature included; `split` holds the other sole's
-    wrench at the `both_feet_down` samples (in their order)."""
-    dynamics, _ = dynamics_of(analyser)
+    wrench at the `both_feet_down` samples (in their order). `rooted_Nm`: the inverse dynamics rooted
+    at the stance sole of these samples when the caller has it (`GaitAnalysis.torque_rooted_at_stance_Nm`)."""
     robot = analyser.robot
-    torque = dynamics.rooted(q_rad, qd_rad_s, qdd_rad_s2, stance_is_left)
+    if rooted_Nm is None:
+        dynamics, _ = dynamics_of(analyser)
+        torque = dynamics.rooted(q_rad, qd_rad_s, qdd_rad_s2, stance_is_left)
+    else:
+        torque = rooted_Nm.copy()
     rows = np.flatnonzero(both_feet_down)
     jacobian = analyser.clik.jacobians(q_rad[rows], stance_is_left[rows])
     other_sole = np.concatenate([jacobian[:, 3:6], jacobian[:, 9:12]], axis=1)
@@ -127,7 +132,14 @@ def planned_contact(analysis: GaitAnalysis) -> PlannedContact:
         analysis.position_swing_in_stance_m[both],
     )
     tau = joint_torque(
-        analyser, ik.q_rad, ik.qd_rad_s, analysis.qdd_rad_s2, trajectory.stance_is_left, both, split
+        analyser,
+        ik.q_rad,
+        ik.qd_rad_s,
+        analysis.qdd_rad_s2,
+        trajectory.stance_is_left,
+        both,
+        split,
+        analysis.torque_rooted_at_stance_Nm,
     )
     force_other = np.zeros((n, 3))
     force_other[both] = split.force_other_N

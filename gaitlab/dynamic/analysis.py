@@ -119,8 +119,7 @@ def analyse_dynamic(analyser: Analyser, gait: Gait, rate_hz: float) -> GaitAnaly
     gait = replace(gait, motion=motion)
     trajectory = motion.sample(gait, rate_hz)
     qdd, ik = _joint_motion(analyser, gait, trajectory)
-    zmp = analyser.zmp.evaluate(ik.q_rad, ik.qd_rad_s, qdd, trajectory.stance_is_left)
-    analysis = analyser.analyse_joints(gait, trajectory, ik, qdd, zmp)
+    analysis = analyser.analyse_joints(gait, trajectory, ik, qdd)
     contact = planned_contact(analysis)
     com = analysis.to_world(analysis.position_com_in_stance_m)
     return replace(

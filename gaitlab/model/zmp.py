@@ -313,6 +313,28 @@ class ZmpModel:
         q, q̇, q̈ are (N, nq) in robot joint order [rad, rad/s, rad/s²]; `stance_is_left` (N,) bool.
         Arms and head must be still: their q̇ and q̈ must be zero (else `ZmpError`).
         """
+        q_leg, qd_leg, qdd_leg, q_other, left = self.leg_motion(
+            q_robot_rad, qd_robot_rad_s, qdd_robot_rad_s2, stance_is_left
+        )
+        n = q_leg.shape[0]
+        zmp, force, moment = np.zeros((n, 2)), np.zeros((n, 3)), np.zeros((n, 3))
+        for side, rows in zip(SIDES, (left, ~left), strict=True):
+            if not rows.any():
+                continue
+            zmp[rows], force[rows], moment[rows] = self.batch(side)(
+                q_leg[rows], qd_leg[rows], qdd_leg[rows], q_other[rows]
+            )
+        return zmp_samples(zmp, force, moment, left)
+
+    def leg_motion(
+        self,
+        q_robot_rad: np.ndarray,
+        qd_robot_rad_s: np.ndarray,
+        qdd_robot_rad_s2: np.ndarray,
+        stance_is_left: np.ndarray,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The inputs of `evaluate` checked (shapes; arms and head still, else `ZmpError`) and split into
+        the functions' (q_leg, qd_leg, qdd_leg, q_other) (N, …) and stance_is_left (N,) bool."""
         legs = self.kinematics
         q = np.asarray(q_robot_rad, dtype=float)
         qd = np.asarray(qd_robot_rad_s, dtype=float)
@@ -333,16 +355,7 @@ class ZmpModel:
                 raise ZmpError(
                     f"the ZMP model holds arms and head still; expected zero {label}, found non-zero for {names}"
                 )
-        n = q.shape[0]
-        zmp, force, moment = np.zeros((n, 2)), np.zeros((n, 3)), np.zeros((n, 3))
-        for side, rows in zip(SIDES, (left, ~left), strict=True):
-            if not rows.any():
-                continue
-            zmp[rows], force[rows], moment[rows] = self.batch(side)(
-                q_leg[rows], qd_leg[rows], qdd_leg[rows], q_other[rows]
-            )
-        zmp[force[:, 2] <= 0] = np.nan
-        return ZmpSamples(zmp, force, moment, left.copy())
+        return q_leg, qd_leg, qdd_leg, q_other, left
 
     def zmp_in_stance(
         self,
@@ -355,6 +368,14 @@ class ZmpModel:
         return self.evaluate(
             q_robot_rad, qd_robot_rad_s, qdd_robot_rad_s2, stance_is_left
         ).position_zmp_in_stance
+
+
+def zmp_samples(
+    zmp: np.ndarray, force: np.ndarray, moment: np.ndarray, stance_is_left: np.ndarray
+) -> ZmpSamples:
+    """`ZmpSamples` of evaluated ZMPs (N, 2) and wrenches (N, 3): the ZMP is NaN where f_z ≤ 0."""
+    zmp[force[:, 2] <= 0] = np.nan
+    return ZmpSamples(zmp, force, moment, stance_is_left.copy())
 
 
 def zmp_model(robot: Robot) -> ZmpModel:

@@ -154,3 +154,51 @@ def test_a_static_kick_whose_strike_asks_more_than_the_motors_fails_its_check(
     assert static.split()[0] == "ok"
     assert torque.split()[0] == "FAIL" and "phase 2 'kick'" in torque and "left_knee" in torque
     assert float(torque.split()[2]) > 1.1
+
+
+def test_the_one_compiled_pass_of_the_analysis_equals_the_separate_functions(
+    step: tuple[GaitAnalysis, JointTable],
+) -> None:
+    """`Analyser.motion_functions` (kinematics, gravity, ZMP and inverse dynamics in one pass) against
+    the functions that compute each apart, which the tests hold to pinocchio."""
+    from gaitlab.model.dynamics import dynamics_of
+
+    analysis, _ = step
+    analyser = analyser_for(analysis.gait)
+    q, qd, qdd = analysis.ik.q_rad, analysis.ik.qd_rad_s, analysis.qdd_rad_s2
+    left = analysis.trajectory.stance_is_left
+    legs = analyser.legs
+    for is_left in (True, False):
+        rows = np.flatnonzero(left == is_left)
+        out = analyser.sample_functions[is_left](*legs.split(q[rows]))
+        fields = (
+            analysis.position_com_in_stance_m,
+            analysis.position_swing_in_stance_m,
+            analysis.rotation_swing_to_stance,
+            analysis.corners_swing_in_stance_m,
+        )
+        for field, value in zip(fields, out[:4], strict=True):
+            np.testing.assert_allclose(field[rows], value, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(
+            analysis.gravity_left_Nm[rows], legs.join(out[4], out[5]), rtol=0, atol=1e-10
+        )
+        np.testing.assert_allclose(
+            analysis.gravity_right_Nm[rows], legs.join(out[6], out[7]), rtol=0, atol=1e-10
+        )
+    zmp = analyser.zmp.evaluate(q, qd, qdd, left)
+    np.testing.assert_allclose(
+        analysis.position_zmp_in_stance_m, zmp.position_zmp_in_stance, rtol=0, atol=1e-12
+    )
+    np.testing.assert_allclose(
+        analysis.force_contact_in_stance_N, zmp.force_contact_in_stance, rtol=0, atol=1e-9
+    )
+    np.testing.assert_allclose(
+        analysis.moment_contact_about_stance_origin_Nm,
+        zmp.moment_contact_about_stance_origin,
+        rtol=0,
+        atol=1e-9,
+    )
+    dynamics, _ = dynamics_of(analyser)
+    np.testing.assert_allclose(
+        analysis.torque_rooted_at_stance_Nm, dynamics.rooted(q, qd, qdd, left), rtol=0, atol=1e-9
+    )
