@@ -79,21 +79,31 @@ class Analyser:
 
     @cached_property
     def motion_functions(self) -> dict[bool, CompiledBatch]:
-        """Per stance (keyed by stance_is_left): (q_leg, qd_leg, qdd_leg, q_other) → the outputs of
-        `sample_functions`, then the ZMP, contact force and moment (`gaitlab.model.zmp`) and the joint
-        torques (τ_leg, τ_other) of the inverse dynamics rooted at the stance sole
-        (`gaitlab.model.dynamics`): one compiled pass per sample, in which the three share their
-        kinematics (a quarter fewer instructions than the three functions apart)."""
+        """Per stance (keyed by stance_is_left): (q_leg, qd_leg, qdd_leg, q_other) → CoM, swing sole
+        position, rotation and corners in the stance frame, the gravity torques G_L and G_R (robot
+        order), the ZMP, contact force and moment (`gaitlab.model.zmp`) and the joint torques (robot
+        order) of the inverse dynamics rooted at the stance sole (`gaitlab.model.dynamics`): one
+        compiled pass per sample, in which they share their kinematics (a quarter fewer instructions
+        than the three functions apart)."""
         from gaitlab.model.dynamics import StanceInverseDynamics
 
         functions = {}
+        join = self.legs.join_expressions
         for is_left, side in SIDES_BY_FLAG:
             dynamics = StanceInverseDynamics(self.zmp, side)
+            com, swing, rotation, corners, left_leg, left_other, right_leg, right_other = (
+                self._sample_outputs(side)
+            )
             outputs = [
-                *self._sample_outputs(side),
+                com,
+                swing,
+                rotation,
+                corners,
+                join(left_leg, left_other),
+                join(right_leg, right_other),
                 dynamics.position_zmp_in_stance,
                 *dynamics.contact_wrench,
-                *dynamics.joint_torque,
+                join(*dynamics.joint_torque),
             ]
             functions[is_left] = CompiledBatch(
                 ca.Function(
@@ -138,16 +148,29 @@ class Analyser:
         gravity = {side: np.empty((n, self.robot.nq)) for side in ("left", "right")}
         zmp, force, moment = np.empty((n, 2)), np.empty((n, 3)), np.empty((n, 3))
         torque = np.empty((n, self.robot.nq))
+        targets = (
+            com,
+            swing_position,
+            swing_rotation,
+            swing_corners,
+            gravity["left"],
+            gravity["right"],
+            zmp,
+            force,
+            moment,
+            torque,
+        )
         for is_left, _ in SIDES_BY_FLAG:
             rows = np.flatnonzero(left == is_left)
-            if len(rows) == 0:
-                continue
-            out = self.motion_functions[is_left](q_leg[rows], qd_leg[rows], qdd_leg[rows], q_other[rows])
-            com[rows], swing_position[rows], swing_rotation[rows], swing_corners[rows] = out[:4]
-            gravity["left"][rows] = self.legs.join(out[4], out[5])
-            gravity["right"][rows] = self.legs.join(out[6], out[7])
-            zmp[rows], force[rows], moment[rows] = out[8:11]
-            torque[rows] = self.legs.join(out[11], out[12])
+            if len(rows):
+                self.motion_functions[is_left].into(
+                    targets,
+                    rows,
+                    q_leg[rows],
+                    qd_leg[rows],
+                    qdd_leg[rows],
+                    q_other[rows],
+                )
         zmp_at = zmp_samples(zmp, force, moment, left)
         distance_stance = np.linalg.norm(com[:, :2], axis=1)
         distance_swing = np.linalg.norm(com[:, :2] - swing_position[:, :2], axis=1)

@@ -85,12 +85,23 @@ class CompiledBatch:
         self.mapped = compiled(dense.map(f"{function.name()}_x{chunk}", "serial", chunk, [], []))
 
     def __call__(self, *inputs: np.ndarray) -> tuple[np.ndarray, ...]:
+        function = self.function
+        n = max((np.shape(x)[0] for x in inputs if np.ndim(x) == 2), default=0)
+        results = tuple(
+            np.empty((n, function.size1_out(i)))
+            if function.size2_out(i) == 1
+            else np.empty((n, function.size1_out(i), function.size2_out(i)))
+            for i in range(function.n_out())
+        )
+        self.into(results, None, *inputs)
+        return results
+
+    def into(self, targets: tuple[np.ndarray, ...], rows: np.ndarray | None, *inputs: np.ndarray) -> None:
+        """Evaluate and write each output's samples into `targets[i][rows]` (all rows: None), shaped as
+        `__call__` returns them; saves the copy of a result that is only scattered into place."""
         function, chunk = self.function, self.chunk
         arrays = [np.asarray(x, dtype=float) for x in inputs]
         n = max((a.shape[0] for a in arrays if a.ndim == 2), default=0)
-        results = [
-            np.empty((n, function.size2_out(i), function.size1_out(i))) for i in range(function.n_out())
-        ]
         buffer, evaluate = self.mapped.buffer()
         binder: Any = buffer  # the stubs ask for a byte count the binding takes from the memoryview
         staging = [np.empty((chunk, function.size1_in(i))) for i in range(function.n_in())]
@@ -101,6 +112,7 @@ class CompiledBatch:
             binder.set_arg(i, stage.data)
         for i, output in enumerate(outputs):
             binder.set_res(i, output.data)
+        views = [o[:, 0, :] if o.shape[1] == 1 else o.transpose(0, 2, 1) for o in outputs]
         for start in range(0, n, chunk):
             count = min(chunk, n - start)
             for stage, array in zip(staging, arrays, strict=True):
@@ -110,6 +122,6 @@ class CompiledBatch:
                     stage[:count] = array[start : start + count]
                     stage[count:] = array[start + count - 1]
             evaluate()
-            for result, output in zip(results, outputs, strict=True):
-                result[start : start + count] = output[:count]
-        return tuple(r[:, 0, :] if r.shape[1] == 1 else r.transpose(0, 2, 1) for r in results)
+            where = slice(start, start + count) if rows is None else rows[start : start + count]
+            for target, view in zip(targets, views, strict=True):
+                target[where] = view[:count]

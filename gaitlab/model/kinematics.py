@@ -240,6 +240,11 @@ class LegKinematics:
         )
         return np.take(stacked, self._join_order, axis=-1)  # a gather: twice as fast as two scatters
 
+    def join_expressions(self, q_leg: ca.SX, q_other: ca.SX) -> ca.SX:
+        """`join` of column expressions (12 and n_other rows) into one in robot joint order."""
+        stacked = ca.vertcat(q_leg, q_other)
+        return ca.vertcat(*(stacked[int(k)] for k in self._join_order))
+
     @cached_property
     def _join_order(self) -> np.ndarray:
         """Column of [leg joints, other joints] holding each robot-order joint."""
