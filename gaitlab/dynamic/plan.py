@@ -31,7 +31,9 @@ from gaitlab.phases.gait import Gait
 from gaitlab.phases.posture import SWING_POSE
 from gaitlab.phases.schema import PhaseKind
 from gaitlab.phases.trajectory import (
+    DEFAULT_RATE_HZ,
     Trajectory,
+    decimated,
     phase_start_times_s,
     phase_task,
     stance_poses_in_world,
@@ -317,11 +319,22 @@ class PlannedMotion:
     """The swing polynomials (`swing_coefficients`), computed once for every rate."""
 
     def sample(self, gait: Gait, rate_hz: float) -> Trajectory:
+        """The motion at `rate_hz`; the swings are sampled once at the table's rate, and rates that
+        divide it (the correction rounds', the load-time checks') take every k-th of those samples."""
+        if rate_hz not in self.swings:
+            every = None
+            if rate_hz < DEFAULT_RATE_HZ:
+                every = decimated(self._swings_at(gait, DEFAULT_RATE_HZ), rate_hz, gait.duration_s)
+            self.swings[rate_hz] = self._swings_at(gait, rate_hz) if every is None else every
+        return with_com(self.swings[rate_hz], self.plan)
+
+    def _swings_at(self, gait: Gait, rate_hz: float) -> Trajectory:
+        """The swing trajectory at `rate_hz`, sampled anew (once)."""
         if rate_hz not in self.swings:
             if not self.polynomials:
                 self.polynomials.extend(swing_coefficients(gait))
             self.swings[rate_hz] = swing_trajectory(gait, rate_hz, self.settings, self.polynomials)
-        return with_com(self.swings[rate_hz], self.plan)
+        return self.swings[rate_hz]
 
     def replanned(self, correction_xy_m: np.ndarray) -> PlannedMotion:
         """The motion planned again with the model's ZMP off by `correction_xy_m` at the knots."""

@@ -10,7 +10,7 @@ the feet are carried across so they stay continuous.
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -97,7 +97,7 @@ def phase_task(
     """(time [s], phase index, task, task rate, stance sole to world (n, 4, 4)) of eq. (2) between the
     phase postures at `rate_hz` (`sample_phases` without the soles' world poses)."""
     starts = phase_start_times_s(gait)
-    count = int(np.floor(gait.duration_s * rate_hz + 1e-9)) + 1
+    count = sample_count(gait.duration_s, rate_hz)
     time = np.arange(count) / rate_hz
     index = phase_index_of(gait, time)
     phases = gait.phases
@@ -144,6 +144,37 @@ def with_task(
         transform_right_sole_to_world=right,
         transform_stance_to_world=transform_stance_to_world,
         net_displacement=net_displacement(gait),
+    )
+
+
+def sample_count(duration_s: float, rate_hz: float) -> int:
+    """Samples of a gait of `duration_s` at `rate_hz`: t = 0 to the last sample period within the duration."""
+    return int(np.floor(duration_s * rate_hz + 1e-9)) + 1
+
+
+def decimated(trajectory: Trajectory, rate_hz: float, duration_s: float) -> Trajectory | None:
+    """`trajectory` at the lower `rate_hz` by taking every k-th sample, when its rate is k times
+    `rate_hz` (and the count comes out as sampling anew would give it): the times k·j / rate are the
+    same floats as j / rate_hz, and every sampled quantity is a function of its sample time alone.
+    None when the rates do not divide."""
+    factor = trajectory.rate_hz / rate_hz
+    k = round(factor)
+    if k < 1 or factor != k or len(trajectory.time_s[::k]) != sample_count(duration_s, rate_hz):
+        return None
+    pick = slice(None, None, k)
+    return replace(
+        trajectory,
+        rate_hz=rate_hz,
+        time_s=trajectory.time_s[pick].copy(),
+        phase_index=trajectory.phase_index[pick].copy(),
+        stance_is_left=trajectory.stance_is_left[pick].copy(),
+        contact_left=trajectory.contact_left[pick].copy(),
+        contact_right=trajectory.contact_right[pick].copy(),
+        task=trajectory.task[pick].copy(),
+        task_rate=trajectory.task_rate[pick].copy(),
+        transform_left_sole_to_world=trajectory.transform_left_sole_to_world[pick].copy(),
+        transform_right_sole_to_world=trajectory.transform_right_sole_to_world[pick].copy(),
+        transform_stance_to_world=trajectory.transform_stance_to_world[pick].copy(),
     )
 
 

@@ -254,3 +254,24 @@ def test_a_dynamic_gait_that_fails_a_check_exits_1(
 def test_sampling_a_dynamic_gait_is_its_planned_motion(walk: GaitAnalysis) -> None:
     again = sample(walk.gait, walk.trajectory.rate_hz)
     np.testing.assert_array_equal(again.task, walk.trajectory.task)
+
+
+def test_lower_rates_are_every_kth_sample_of_the_table_rate_exactly(walk: GaitAnalysis) -> None:
+    """The motion samples its swings once at the table's rate; the correction rounds' 200 Hz and the
+    load-time checks' 100 Hz take every k-th sample: bit for bit what sampling at that rate gives."""
+    from dataclasses import fields
+
+    from gaitlab.dynamic.plan import swing_trajectory, with_com
+
+    motion = walk.gait.motion
+    assert isinstance(motion, PlannedMotion)
+    for rate_hz in (100.0, 200.0, 250.0, 300.0):
+        fresh = with_com(swing_trajectory(walk.gait, rate_hz, motion.settings), motion.plan)
+        mine = motion.sample(walk.gait, rate_hz)
+        assert mine.rate_hz == fresh.rate_hz and len(mine) == len(fresh)
+        for item in fields(fresh):
+            ours, theirs = getattr(mine, item.name), getattr(fresh, item.name)
+            if isinstance(theirs, np.ndarray):
+                np.testing.assert_array_equal(ours, theirs, err_msg=f"{rate_hz} Hz {item.name}")
+            else:
+                assert ours == theirs, (rate_hz, item.name)
