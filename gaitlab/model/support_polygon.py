@@ -8,6 +8,7 @@ vertex k to vertex k+1; its half-plane is `a_k · p ≤ b_k` with `a_k` the unit
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import reduce
 
 import numpy as np
 
@@ -103,9 +104,10 @@ def smallest_separating_gaps_m(a_xy_m: np.ndarray, b_xy_m: np.ndarray) -> np.nda
     degenerate = np.zeros(len(gap), dtype=bool)
     for polygon in (a_xy_m, b_xy_m):
         edges = np.roll(polygon, -1, axis=1) - polygon
-        degenerate |= ~np.isfinite(polygon).all(axis=(1, 2)) | (
-            np.hypot(edges[..., 0], edges[..., 1]) == 0
-        ).any(1)
+        length = np.hypot(edges[..., 0], edges[..., 1])
+        for corner in range(polygon.shape[1]):  # corner by corner, as in `_separation_along_edges`
+            x, y = polygon[:, corner, 0], polygon[:, corner, 1]
+            degenerate |= ~np.isfinite(x) | ~np.isfinite(y) | (length[:, corner] == 0)
     rows = np.flatnonzero(~(bound > best + PRUNING_SLACK_M) | degenerate)
     gap[rows] = separating_gap_m(a_xy_m[rows], b_xy_m[rows])
     return gap
@@ -114,9 +116,17 @@ def smallest_separating_gaps_m(a_xy_m: np.ndarray, b_xy_m: np.ndarray) -> np.nda
 def _separation_along_edges(a_xy_m: np.ndarray, b_xy_m: np.ndarray, edges: np.ndarray) -> np.ndarray:
     """Largest separation of polygons a and b (n, k, 2) along the normals of `edges` (n, e, 2) [m]."""
     length = np.hypot(edges[..., 0], edges[..., 1])
-    normal_x, normal_y = (-edges[..., 1] / length)[..., None], (edges[..., 0] / length)[..., None]
-    # projections of every corner on every edge normal (n, axes, corners); broadcasting beats einsum
-    # on these tiny inner sizes (1.4x on 10 000 rows)
-    a = normal_x * a_xy_m[:, None, :, 0] + normal_y * a_xy_m[:, None, :, 1]
-    b = normal_x * b_xy_m[:, None, :, 0] + normal_y * b_xy_m[:, None, :, 1]
-    return np.maximum(b.min(-1) - a.max(-1), a.min(-1) - b.max(-1)).max(axis=1)
+    normal_x, normal_y = -edges[..., 1] / length, edges[..., 0] / length
+
+    def extremes(polygon: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(n, e) least and greatest projection of the corners on every edge normal. One corner at a
+        time: numpy reduces a short last axis several times slower than it compares two arrays."""
+        projections = [
+            normal_x * polygon[:, corner, 0, None] + normal_y * polygon[:, corner, 1, None]
+            for corner in range(polygon.shape[1])
+        ]
+        return reduce(np.minimum, projections), reduce(np.maximum, projections)
+
+    (a_low, a_high), (b_low, b_high) = extremes(a_xy_m), extremes(b_xy_m)
+    separation = np.maximum(b_low - a_high, a_low - b_high)
+    return reduce(np.maximum, [separation[:, edge] for edge in range(separation.shape[1])])
