@@ -29,7 +29,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from gaitlab.analysis import Analyser, GaitAnalysis
-from gaitlab.ik import SIDES_BY_FLAG
 from gaitlab.model.dynamics import dynamics_of
 from gaitlab.model.per_robot import per_robot
 
@@ -95,19 +94,19 @@ def joint_torque(
     stance_is_left: np.ndarray,
     both_feet_down: np.ndarray,
     split: WrenchSplit,
+    rooted_Nm: np.ndarray | None = None,
 ) -> np.ndarray:
     """(n, nq) joint torques [N·m], robot order, armature included; `split` holds the other sole's
-    wrench at the `both_feet_down` samples (in their order)."""
-    dynamics, _ = dynamics_of(analyser)
+    wrench at the `both_feet_down` samples (in their order). `rooted_Nm`: the inverse dynamics rooted
+    at the stance sole of these samples when the caller has it (`GaitAnalysis.torque_rooted_at_stance_Nm`)."""
     robot = analyser.robot
-    torque = dynamics.rooted(q_rad, qd_rad_s, qdd_rad_s2, stance_is_left)
+    if rooted_Nm is None:
+        dynamics, _ = dynamics_of(analyser)
+        torque = dynamics.rooted(q_rad, qd_rad_s, qdd_rad_s2, stance_is_left)
+    else:
+        torque = rooted_Nm.copy()
     rows = np.flatnonzero(both_feet_down)
-    q_leg, q_other = analyser.legs.split(q_rad[rows])
-    jacobian = np.empty((len(rows), 12, 12))
-    for is_left, _ in SIDES_BY_FLAG:
-        mine = np.flatnonzero(stance_is_left[rows] == is_left)
-        if len(mine):
-            (jacobian[mine],) = analyser.clik.jacobian_batches[is_left](q_leg[mine], q_other[mine])
+    jacobian = analyser.clik.jacobians(q_rad[rows], stance_is_left[rows])
     other_sole = np.concatenate([jacobian[:, 3:6], jacobian[:, 9:12]], axis=1)
     wrench = np.concatenate([split.force_other_N, split.moment_other_Nm], axis=1)
     legs = np.array([robot.joint_index(name) for name in robot.leg_joint_names])
@@ -133,7 +132,14 @@ def planned_contact(analysis: GaitAnalysis) -> PlannedContact:
         analysis.position_swing_in_stance_m[both],
     )
     tau = joint_torque(
-        analyser, ik.q_rad, ik.qd_rad_s, analysis.qdd_rad_s2, trajectory.stance_is_left, both, split
+        analyser,
+        ik.q_rad,
+        ik.qd_rad_s,
+        analysis.qdd_rad_s2,
+        trajectory.stance_is_left,
+        both,
+        split,
+        analysis.torque_rooted_at_stance_Nm,
     )
     force_other = np.zeros((n, 3))
     force_other[both] = split.force_other_N
