@@ -25,8 +25,10 @@ from gaitlab.checks.simulation import SurvivalRequirement, simulation_checks, ta
 from gaitlab.contact import planned_contact
 from gaitlab.executor import Executor, LocalExecutor, Progress
 from gaitlab.files import write_atomically
+from gaitlab.motion.load import is_keyframe_file
 from gaitlab.phases.load import load_gait
 from gaitlab.phases.trajectory import phase_start_times_s
+from runtime.config import load_yaml
 from runtime.errors import InputError
 from runtime.table import SUFFIX, JointTable, encode_table
 
@@ -168,6 +170,8 @@ def encode_one(task: ExportTask) -> Encoded:
     if task.source.name.endswith(SUFFIX):
         report = table_file_report(task.source, task.text, task.simulate, task.survival)
         return Encoded(task.source, (), report, time.perf_counter() - started)
+    if is_keyframe_file(load_yaml(task.source, task.text)):
+        return _encode_motion(task, started)
     gait = load_gait(task.source, task.text)
     analysis = analyser_for(gait).analyse(gait)
     report = run_checks(analysis, task.required_margin_m)
@@ -180,6 +184,24 @@ def encode_one(task: ExportTask) -> Encoded:
         (f"{gait.name}{SUFFIX}", encode_table(table))
         if kind == "npz"
         else (f"{gait.name}.table.csv", encode_csv(table))
+        for kind in task.formats
+    )
+    return Encoded(task.source, files, report, time.perf_counter() - started)
+
+
+def _encode_motion(task: ExportTask, started: float) -> Encoded:
+    """`encode_one` of a keyframe motion (`gaitlab.motion`): its checks and table."""
+    from gaitlab.motion.checks import motion_checks
+    from gaitlab.motion.load import load_motion
+    from gaitlab.motion.table import analyse_motion, build_motion_table
+
+    analysis = analyse_motion(load_motion(task.source, task.text))
+    report = motion_checks(analysis)
+    table = build_motion_table(analysis, report)
+    files = tuple(
+        (f"{analysis.motion.name}{SUFFIX}", encode_table(table))
+        if kind == "npz"
+        else (f"{analysis.motion.name}.table.csv", encode_csv(table))
         for kind in task.formats
     )
     return Encoded(task.source, files, report, time.perf_counter() - started)

@@ -220,7 +220,7 @@ class InitResult:
             f"{r.name}: {r.worst:.4g} against {r.limit:.4g} {r.unit} at t = {r.where.time_s:.2f} s "
             f"({r.where.phase_name}{'; ' + r.where.detail if r.where.detail else ''})"
             for r in self.report.results
-            if r.status is not Status.PASS
+            if r.status is Status.FAIL
         ]
 
 

@@ -16,6 +16,9 @@ def format_text(reports: list[GaitReport]) -> str:
         lines.append(f"{report.gait}  ({report.source})  {'PASS' if report.passed else 'FAIL'}")
         lines.append(f"  {'check':24s} {'worst':>11s} {'limit':>10s} {'unit':6s} {'t [s]':>7s}  where")
         for r in report.results:
+            if r.status is Status.NOT_APPLICABLE:
+                lines.append(f"  n/a  {r.name:19s} does not apply: {r.description}")
+                continue
             mark = "ok  " if r.status is Status.PASS else "FAIL"
             where = f"phase {r.where.phase_index} '{r.where.phase_name}'" + (
                 f", {r.where.detail}" if r.where.detail else ""
@@ -47,7 +50,9 @@ def format_junit(reports: list[GaitReport]) -> str:
         )
         for r in report.results:
             case = ET.SubElement(suite, "testcase", classname=report.gait, name=r.name, file=report.source)
-            if r.status is Status.FAIL:
+            if r.status is Status.NOT_APPLICABLE:
+                ET.SubElement(case, "skipped", message=f"does not apply: {r.description}")
+            elif r.status is Status.FAIL:
                 failure = ET.SubElement(
                     case, "failure", message=f"{r.name}: worst {r.worst:.4g} {r.unit}, limit {r.limit:.4g}"
                 )

@@ -16,6 +16,8 @@ from gaitlab.analysis import GaitAnalysis
 class Status(enum.StrEnum):
     PASS = "pass"
     FAIL = "fail"
+    NOT_APPLICABLE = "not_applicable"
+    """The check does not apply to this kind of motion (its description says why); it does not fail."""
 
 
 @dataclass(frozen=True)
@@ -51,7 +53,7 @@ class GaitReport:
 
     @property
     def passed(self) -> bool:
-        return all(result.status is Status.PASS for result in self.results)
+        return all(result.status is not Status.FAIL for result in self.results)
 
     def to_dict(self) -> dict[str, object]:
         return {

@@ -18,10 +18,16 @@ def register(commands: Subcommands) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from gaitlab.motion.load import is_keyframe_file, load_motion
+    from gaitlab.motion.table import expand_motion_to_yaml
     from gaitlab.phases.expand import expand_to_yaml
     from gaitlab.phases.load import load_gait
+    from runtime.config import load_yaml
 
-    text = expand_to_yaml(load_gait(args.file))
+    if is_keyframe_file(load_yaml(args.file)):
+        text = expand_motion_to_yaml(load_motion(args.file))
+    else:
+        text = expand_to_yaml(load_gait(args.file))
     if args.out is None:
         sys.stdout.write(text)
     else:

@@ -2,7 +2,7 @@
 
 Nothing here is hand-kept: bodies, inertias, joint placements, axes and limits are read from the
 pinocchio model of the URDF; drives, sensors and feet from robot.yaml. The scene holds a floor, the
-robot on a free joint, torque ("motor") actuators saturating at the derived torque limits, joint
+robot on a free joint (its URDF collision shapes touching the floor only, the foot boxes everything), torque ("motor") actuators saturating at the derived torque limits, joint
 armature, damping and friction, joint encoders, an IMU and four touch sensors per foot.
 """
 
@@ -48,18 +48,40 @@ def _hinge_axis(joint: pin.JointModel) -> np.ndarray:
     raise ConfigurationError(f"joint type {short} is not supported in the MuJoCo scene")
 
 
-def _add_visuals(robot: Robot, spec: mujoco.MjSpec, bodies: dict[int, mujoco.MjsBody]) -> None:
-    """The URDF's visual shapes, meshes read with trimesh (`runtime.robot.meshes`): drawn, never colliding."""
+BODY_CONTYPE = 2
+"""Contact bit of the robot's body shapes (not the feet): they touch the floor only, so that a fall or a
+get-up lies on the ground while a walk (legs swinging past each other, the ball at the feet) is simulated
+exactly as before, with the foot boxes as the only contacts."""
+FLOOR_CONAFFINITY = 1 | BODY_CONTYPE
+"""The floor meets the feet and ball (bit 1) and the robot's body shapes (`BODY_CONTYPE`)."""
+
+
+def _add_shapes(robot: Robot, spec: mujoco.MjSpec, bodies: dict[int, mujoco.MjsBody], role: str) -> None:
+    """The URDF's shapes of `role`: "visual" (drawn, never colliding; meshes read with trimesh,
+    `runtime.robot.meshes`) or "collision" (bodies other than the feet, touching the floor only, not drawn)."""
     model = robot.pinocchio_floating_base
+    feet = {model.frames[model.getFrameId(robot.sole_frame(side))].parentJoint for side in SIDES}
     for link_name, link in robot.tree.links.items():
         if not model.existFrame(link_name):
             continue
         frame = model.frames[model.getFrameId(link_name)]
-        for geometry in link.visuals:
-            name = f"visual_{link_name}_{geometry.index}"
-            geom = bodies[frame.parentJoint].add_geom(
-                name=name, contype=0, conaffinity=0, group=1, density=0, rgba=[0.75, 0.75, 0.8, 1]
-            )
+        if role == "collision" and frame.parentJoint in feet:
+            continue  # the foot box stands for the foot (`_add_feet`)
+        for geometry in link.visuals if role == "visual" else link.collisions:
+            name = f"{role}_{link_name}_{geometry.index}"
+            if role == "visual":
+                geom = bodies[frame.parentJoint].add_geom(
+                    name=name, contype=0, conaffinity=0, group=1, density=0, rgba=[0.75, 0.75, 0.8, 1]
+                )
+            else:
+                geom = bodies[frame.parentJoint].add_geom(
+                    name=name,
+                    contype=BODY_CONTYPE,
+                    conaffinity=0,
+                    group=3,
+                    density=0,
+                    friction=FLOOR_FRICTION,
+                )
             size = np.asarray(geometry.size_m)
             if geometry.kind == "box":
                 geom.type, geom.size = mujoco.mjtGeom.mjGEOM_BOX, size / 2
@@ -93,6 +115,7 @@ def build_scene(robot: Robot) -> mujoco.MjSpec:
         type=mujoco.mjtGeom.mjGEOM_PLANE,
         size=[0, 0, 0.05],
         friction=FLOOR_FRICTION,
+        conaffinity=FLOOR_CONAFFINITY,
         rgba=[0.3, 0.5, 0.3, 1],
     )
     bodies = _add_bodies(robot, world)
@@ -100,7 +123,8 @@ def build_scene(robot: Robot) -> mujoco.MjSpec:
     for camera in robot.camera_frames:
         _frame_site(robot, bodies, camera)
     _add_feet(robot, spec, bodies)
-    _add_visuals(robot, spec, bodies)
+    _add_shapes(robot, spec, bodies, "visual")
+    _add_shapes(robot, spec, bodies, "collision")
     _add_drives_and_sensors(robot, spec, imu)
     return spec
 

@@ -1,0 +1,147 @@
+"""The checks of a keyframe motion: those of a gait that apply to a motion on arbitrary contacts.
+
+Joint positions and speeds within the limits, the joint torques of the motion with its declared contacts
+(`gaitlab.motion.contact_dynamics`, with gearbox friction) within the motors, and the contacts carrying
+the robot (the base wrench they cannot carry, against `MAX_RESIDUAL_SHARE` of its weight). The static
+CoM-in-polygon and ZMP checks of a walk assume the soles carry the robot: they do not apply to a robot
+lying on its arms, thighs or torso, and the report says so (`not_applicable`) instead of leaving them out.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from gaitlab.checks.result import CheckResult, GaitReport, Status, Where
+from gaitlab.model.dynamics import motor_torque_ratio
+from gaitlab.motion.contact_dynamics import ContactTorques
+from gaitlab.motion.load import Motion
+from gaitlab.motion.sample import MotionSamples
+from runtime.robot.model import Robot
+
+MAX_RESIDUAL_SHARE = 0.05
+"""The declared contacts must carry the robot: the base force they leave uncarried at most this share of
+its weight (and the moment at most this share of weight × 1 m)."""
+NOT_APPLICABLE = (
+    (
+        "static_margin",
+        "the CoM over the soles' polygon: a keyframe motion is carried by its declared contacts",
+    ),
+    ("zmp_margin", "the ZMP in the soles' polygon: a keyframe motion is carried by its declared contacts"),
+)
+
+
+@dataclass(frozen=True)
+class MotionAnalysis:
+    """A motion, its samples and its contact torques, for checks and the table."""
+
+    motion: Motion
+    robot: Robot
+    samples: MotionSamples
+    contact: ContactTorques
+
+
+def _where(analysis: MotionAnalysis, k: int, detail: str) -> Where:
+    segment = int(analysis.samples.segment_index[k])
+    return Where(float(analysis.samples.time_s[k]), segment, analysis.motion.keyframes[segment].name, detail)
+
+
+def _ratio(
+    analysis: MotionAnalysis,
+    name: str,
+    ratio: np.ndarray,
+    values: np.ndarray,
+    limits: np.ndarray,
+    unit: str,
+    description: str,
+) -> CheckResult:
+    k, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+    worst = float(ratio[k, j])
+    detail = f"{analysis.robot.joint_names[int(j)]}: {values[k, j]:+.3f} {unit} of ±{limits[j]:.3f}"
+    return CheckResult(
+        name,
+        Status.PASS if worst <= 1.0 else Status.FAIL,
+        worst,
+        1.0,
+        "ratio",
+        _where(analysis, int(k), detail),
+        description,
+    )
+
+
+def motion_checks(analysis: MotionAnalysis) -> GaitReport:
+    """Every check of a keyframe motion, and the ones that do not apply."""
+    robot, samples, contact = analysis.robot, analysis.samples, analysis.contact
+    limits = robot.limits
+    room = np.minimum(samples.q_rad - limits.lower_rad, limits.upper_rad - samples.q_rad)
+    k, j = (int(i) for i in np.unravel_index(int(np.argmin(room)), room.shape))
+    results = [
+        CheckResult(
+            "joint_position_limits",
+            Status.PASS if room[k, j] >= 0 else Status.FAIL,
+            float(room[k, j]),
+            0.0,
+            "rad",
+            _where(analysis, k, f"{robot.joint_names[j]} at {np.degrees(samples.q_rad[k, j]):.1f} deg"),
+            "distance to the nearest joint position limit",
+        ),
+        _ratio(
+            analysis,
+            "joint_velocity_limits",
+            np.abs(samples.qd_rad_s) / limits.velocity_rad_s,
+            samples.qd_rad_s,
+            limits.velocity_rad_s,
+            "rad/s",
+            "|q̇| / speed limit",
+        ),
+        _ratio(
+            analysis,
+            "joint_torque",
+            motor_torque_ratio(robot, contact.tau_Nm, samples.qd_rad_s),
+            contact.tau_Nm,
+            limits.torque_Nm,
+            "N·m",
+            "inverse dynamics with the declared contacts and gearbox friction / motor torque limit",
+        ),
+    ]
+    import pinocchio as pin
+
+    model = robot.pinocchio_floating_base
+    weight_N = pin.computeTotalMass(model) * float(np.linalg.norm(model.gravity.linear))
+    share = (
+        np.maximum(
+            np.linalg.norm(contact.residual[:, :3], axis=1),
+            np.linalg.norm(contact.residual[:, 3:], axis=1) / 1.0,
+        )
+        / weight_N
+    )
+    k = int(np.argmax(share))
+    results.append(
+        CheckResult(
+            "contact_support",
+            Status.PASS if share[k] <= MAX_RESIDUAL_SHARE else Status.FAIL,
+            float(share[k]),
+            MAX_RESIDUAL_SHARE,
+            "ratio",
+            _where(
+                analysis,
+                k,
+                f"contacts {', '.join(analysis.motion.keyframes[samples.segment_index[k]].contacts) or 'none'}",
+            ),
+            "base wrench the declared contacts cannot carry (friction pyramid) / weight",
+        )
+    )
+    results += [
+        CheckResult(
+            name,
+            Status.NOT_APPLICABLE,
+            float("nan"),
+            float("nan"),
+            "",
+            Where(0.0, 0, analysis.motion.keyframes[0].name),
+            why,
+        )
+        for name, why in NOT_APPLICABLE
+    ]
+    return GaitReport(analysis.motion.name, str(analysis.motion.source), tuple(results))
