@@ -5,9 +5,10 @@
 
 `GetUp` decides; it moves nothing. The caller (the robot's main loop, or `runtime.sim.getup_run` in
 simulation) sends damping while `step` is `DAMPING`, plays `tables_to_play()` when it is `GETTING_UP`,
-and reports back with `fell`, `tick` and `table_done`. A fall while getting up goes back to damping
-and the sequence starts again, at most `max_attempts` times; then it gives up (`GAVE_UP`: damping
-stays, a human must help). Every transition is a `GetUpEvent` in `events`.
+and reports back with `fell`, `tick` and `table_done`. From a side the roll table plays first; the
+robot then settles and its side is read again. A fall while getting up (or a get-up that does not end
+upright) goes back to damping and the sequence starts again, until `max_failures`; then it gives up
+(`GAVE_UP`: damping stays, a human must help). Every transition is a `GetUpEvent` in `events`.
 """
 
 from __future__ import annotations
@@ -17,7 +18,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from runtime.maths.rotations import rotation_of_quat_wxyz, tilt_of_quat_wxyz
+from runtime.maths.profile import cosine_profile
+from runtime.maths.rotations import rotation_of_quat_wxyz, rpy_to_matrix, tilt_of_quat_wxyz
 
 STILL_RATE_RAD_S = 0.15
 """The body counts as still while the gyro's norm stays below this [rad/s]..."""
@@ -28,7 +30,7 @@ LYING_AXIS_COS = 0.6
 UPRIGHT_TILT_RAD = 0.35
 """After the get-up table the torso must be within this tilt of vertical to count as standing [rad]."""
 MAX_ATTEMPTS = 3
-"""Get-up attempts after one fall before giving up."""
+"""Failed get-up tables (a fall, or not upright at the end) after one fall before giving up."""
 
 
 class Lying(enum.Enum):
@@ -80,47 +82,77 @@ def lying_side(quat_torso_to_world_wxyz: np.ndarray) -> Lying | None:
 ROLL_TABLE = "roll_side_to_front"
 """The table that rolls the robot from either side onto its front (arms and legs swing forward)."""
 GET_UP_TABLES = {Lying.FACE_DOWN: "getup_face_down", Lying.FACE_UP: "getup_face_up"}
-"""The get-up table for each lying side (gaits/<robot>/getup/)."""
+"""The get-up table for each lying side."""
+TABLES = (ROLL_TABLE, *GET_UP_TABLES.values())
+"""Every table the sequence may ask for."""
 
 
-def tables_for(side: Lying) -> list[str]:
-    """The tables that stand the robot up from `side`: from a side, roll onto the front first."""
-    if side in GET_UP_TABLES:
-        return [GET_UP_TABLES[side]]
-    return [ROLL_TABLE, GET_UP_TABLES[Lying.FACE_DOWN]]
+def table_for(side: Lying) -> str:
+    """The table to play when lying on `side`: from a side, roll onto the front first."""
+    return GET_UP_TABLES.get(side, ROLL_TABLE)
+
+
+def planned_torso_tilt_rad(phases: list[dict[str, object]], time_s: float) -> float:
+    """The torso's planned tilt from vertical [rad] at `time_s` [s] of a keyframe table, from its
+    metadata's `phases` (each keyframe's `torso_rpy_deg`, `start_s`, `duration_s`; eq. 2 between them)."""
+    previous = np.radians(np.asarray(phases[0]["torso_rpy_deg"], dtype=float))
+    rpy = previous
+    for phase in phases[1:]:
+        target = np.radians(np.asarray(phase["torso_rpy_deg"], dtype=float))
+        start, duration = float(phase["start_s"]), float(phase["duration_s"])  # type: ignore[arg-type]
+        tau = float(np.clip((time_s - start) / duration, 0.0, 1.0)) if duration > 0 else 1.0
+        rpy = previous + cosine_profile(np.array(tau))[0] * (target - previous)
+        if time_s <= start + duration:
+            break
+        previous = target
+    return float(np.arccos(np.clip(rpy_to_matrix(rpy)[2, 2], -1.0, 1.0)))
 
 
 @dataclass
 class GetUp:
     """The get-up sequence's state; feed it the IMU every control period with `tick`."""
 
-    max_attempts: int = MAX_ATTEMPTS
+    max_failures: int = MAX_ATTEMPTS
     step: Step = Step.STANDING
-    attempts: int = 0
-    """Get-up attempts since the robot last stood."""
+    failures: int = 0
+    """Get-up tables that ended in a fall or not upright since the robot last stood."""
     lying: Lying | None = None
     events: list[GetUpEvent] = field(default_factory=list)
+    table: str | None = None
+    """The table being played (while `GETTING_UP`)."""
     _still_since_s: float | None = None
-    _plan: list[str] = field(default_factory=list)
 
-    def _log(self, what: str, time_s: float, detail: str) -> None:
+    def _log(self, what: str, time_s: float, detail: str = "") -> None:
         self.events.append(GetUpEvent(what, time_s, detail))
+
+    def _damp(self, time_s: float, detail: str) -> None:
+        self.step, self.table, self._still_since_s = Step.DAMPING, None, None
+        self._log("damping", time_s, detail)
+
+    def _failed(self, time_s: float, detail: str) -> None:
+        self.failures += 1
+        self._log(
+            "get_up_failed",
+            time_s,
+            f"{self.table}: {detail} (failure {self.failures} of {self.max_failures})",
+        )
+        if self.failures >= self.max_failures:
+            self.step, self.table = Step.GAVE_UP, None
+            self._log("gave_up", time_s, f"{self.failures} failed get-ups: damping until a human helps")
+            return
+        self._damp(time_s, "every joint damped until the body is still, then try again")
 
     def fell(self, time_s: float, detail: str) -> None:
         """The supervisor detected a fall (standing, or while getting up): damping."""
-        if self.step in (Step.DAMPING, Step.GAVE_UP):
-            return
-        if self.step is Step.GETTING_UP and self.attempts >= self.max_attempts:
-            self.step = Step.GAVE_UP
-            self._log("gave_up", time_s, f"fell in attempt {self.attempts} of {self.max_attempts}: {detail}")
-            return
-        what = "fell_getting_up" if self.step is Step.GETTING_UP else "fell"
-        self.step, self._still_since_s = Step.DAMPING, None
-        self._log(what, time_s, detail)
-        self._log("damping", time_s, "every joint damped until the body is still")
+        if self.step is Step.STANDING:
+            self.failures = 0
+            self._log("fell", time_s, detail)
+            self._damp(time_s, "every joint damped until the body is still")
+        elif self.step is Step.GETTING_UP:
+            self._failed(time_s, f"fell while getting up: {detail}")
 
     def tick(self, time_s: float, quat_torso_to_world_wxyz: np.ndarray, gyro_rad_s: np.ndarray) -> None:
-        """One control period of IMU data: while damping, wait until still, then choose the tables."""
+        """One control period of IMU data: while damping, wait until still, then choose the table."""
         if self.step is not Step.DAMPING:
             return
         if float(np.linalg.norm(gyro_rad_s)) >= STILL_RATE_RAD_S:
@@ -133,31 +165,44 @@ class GetUp:
         self._log("lying_still", time_s, f"gyro below {STILL_RATE_RAD_S} rad/s for {STILL_FOR_S} s")
         side = lying_side(quat_torso_to_world_wxyz)
         if side is None:
-            tilt = np.degrees(tilt_of_quat_wxyz(quat_torso_to_world_wxyz))
+            tilt = tilt_of_quat_wxyz(quat_torso_to_world_wxyz)
+            if tilt <= UPRIGHT_TILT_RAD:
+                self.step = Step.STANDING
+                self._log("standing", time_s, f"upright again (torso tilt {np.degrees(tilt):.0f} deg)")
+                self._log("player_may_continue", time_s)
+                return
             self.step = Step.GAVE_UP
             self._log(
-                "gave_up", time_s, f"no side is down (torso tilt {tilt:.0f} deg): cannot choose a table"
+                "gave_up", time_s, f"no side is down (torso tilt {np.degrees(tilt):.0f} deg): no table fits"
             )
             return
-        self.lying, self.attempts = side, self.attempts + 1
-        self._plan = tables_for(side)
-        self.step = Step.GETTING_UP
+        self.lying, self.table, self.step = side, table_for(side), Step.GETTING_UP
         self._log("side_down", time_s, side.value)
-        self._log("getting_up", time_s, f"attempt {self.attempts}: {' then '.join(self._plan)}")
+        self._log("getting_up", time_s, f"playing {self.table}")
 
     def tables_to_play(self) -> list[str]:
-        """The tables to play now, in order (empty unless `GETTING_UP`)."""
-        return list(self._plan) if self.step is Step.GETTING_UP else []
+        """The table to play now (empty unless `GETTING_UP`)."""
+        return [self.table] if self.step is Step.GETTING_UP and self.table is not None else []
 
     def table_done(self, time_s: float, quat_torso_to_world_wxyz: np.ndarray) -> None:
-        """The get-up tables have been played to their end: standing if the torso is upright, else a fall."""
+        """The table has been played to its end: after a roll, settle and look again; after a get-up,
+        standing if the torso is upright, else a failure."""
         if self.step is not Step.GETTING_UP:
+            return
+        if self.table == ROLL_TABLE:
+            side = lying_side(quat_torso_to_world_wxyz)
+            if side in GET_UP_TABLES:
+                self._log("rolled", time_s, f"onto {side.value}")
+                self._damp(time_s, "settling after the roll")
+            else:
+                self._failed(
+                    time_s, f"the roll ended {side.value if side else 'upright'}, not face down or up"
+                )
             return
         tilt = tilt_of_quat_wxyz(quat_torso_to_world_wxyz)
         if tilt > UPRIGHT_TILT_RAD:
-            self.fell(time_s, f"not upright after the get-up (torso tilt {np.degrees(tilt):.0f} deg)")
+            self._failed(time_s, f"not upright at the end (torso tilt {np.degrees(tilt):.0f} deg)")
             return
-        self.step, self._plan = Step.STANDING, []
-        self._log("standing", time_s, f"standing posture after {self.attempts} attempt(s)")
-        self.attempts = 0
-        self._log("player_may_continue", time_s, "")
+        self.step, self.table, self.failures = Step.STANDING, None, 0
+        self._log("standing", time_s, f"standing posture (torso tilt {np.degrees(tilt):.0f} deg)")
+        self._log("player_may_continue", time_s)

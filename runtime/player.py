@@ -222,6 +222,9 @@ class Player:
         self.gravity_compensation = gravity_compensation(robot) if gravity is GravitySource.ONLINE else None
         self.guard = safety_guard(robot)
         self.supervisor = Supervisor()
+        self.fall_tilt_rad = FALL_TILT_RAD
+        """Torso tilt beyond which the supervisor trips `FALL` [rad]; a get-up (`runtime.getup`), which
+        starts lying, watches its falls itself and sets this to π for its tables."""
         self.kp = robot.kp_Nm_per_rad
         self.kd = robot.kd_Nms_per_rad
 
@@ -234,6 +237,7 @@ class Player:
         start: RobotState | None = None,
         joint_targets_rad: Mapping[int, float] | None = None,
         stop_when_safe: bool = False,
+        ramp_s: float | None = None,
     ) -> PlaybackResult:
         """Play `tables` in order (validated and joined by the caller). `ground_truth()` returns
         (base position, (2, 3) sole positions); `each_period(k, state)` runs before every command (test disturbances, a referee watching the ball).
@@ -242,9 +246,10 @@ class Player:
         first row; with `start` (the last state of a previous run) the robot plays on from where it is,
         with a `CONTINUE_RAMP_S` ramp. `joint_targets_rad` (joint index → angle [rad]) points joints the
         tables do not move, the head, to targets over `JOINT_MOVE_S`. `stop_when_safe` ends the run at
-        the supervisor's first safe state (a robustness trial needs no more of it)."""
+        the supervisor's first safe state (a robustness trial needs no more of it). `ramp_s` sets the
+        ramp's duration [s] (a get-up starts from wherever the joints lay)."""
         period = self.backend.period_s
-        state, reference = self._start(tables, start, joint_targets_rad)
+        state, reference = self._start(tables, start, joint_targets_rad, ramp_s)
         if self.balance is not None:
             self.balance.start(tables, reference.ramp_rows, state)
         n = (
@@ -297,15 +302,17 @@ class Player:
         tables: list[JointTable],
         start: RobotState | None,
         joint_targets_rad: Mapping[int, float] | None,
+        ramp_s: float | None = None,
     ) -> tuple[RobotState, Reference]:
         """The state the run starts from and its reference (ramp, tables, pointed joints)."""
         period = self.backend.period_s
         if start is None:
-            state, ramp_s = self.backend.reset(self.robot.q_standing_rad), RAMP_S
+            state, ramp = self.backend.reset(self.robot.q_standing_rad), RAMP_S
             self.supervisor.reset(state.time_s)
         else:
-            state, ramp_s = start, CONTINUE_RAMP_S
+            state, ramp = start, CONTINUE_RAMP_S
             self.supervisor.fresh_state(state.time_s)  # a latched safe state stays latched across runs
+        ramp_s = ramp if ramp_s is None else ramp_s
         reference = Reference.of(tables, state.q_rad, period, ramp_s, self.gravity)
         if joint_targets_rad:
             reference = reference.with_joint_moves(joint_targets_rad, state.q_rad, period, JOINT_MOVE_S)
@@ -337,7 +344,7 @@ class Player:
             result = self.guard.apply(target, last.q_rad, torque, torque, last.qd_rad_s)
             if result.status is GuardStatus.NON_FINITE:
                 supervisor.trip(SafetyState.NON_FINITE_COMMAND, now, str(result.non_finite[0]))
-            elif (tilt := tilt_of_quat_wxyz(last.quat_torso_to_world_wxyz)) > FALL_TILT_RAD:
+            elif (tilt := tilt_of_quat_wxyz(last.quat_torso_to_world_wxyz)) > self.fall_tilt_rad:
                 supervisor.trip(SafetyState.FALL, now, f"torso tilt {np.degrees(tilt):.0f} deg")
             else:
                 return CommandMode.TORQUE, gravity
