@@ -111,12 +111,17 @@ def motion_checks(analysis: MotionAnalysis) -> GaitReport:
     weight_N = pin.computeTotalMass(model) * float(np.linalg.norm(model.gravity.linear))
     share = (
         np.maximum(
-            np.linalg.norm(contact.residual[:, :3], axis=1),
-            np.linalg.norm(contact.residual[:, 3:], axis=1) / 1.0,
+            np.linalg.norm(contact.residual[:, :3], axis=1), np.linalg.norm(contact.residual[:, 3:], axis=1)
         )
         / weight_N
     )
+    tipping = np.array([analysis.motion.keyframes[s].tips for s in samples.segment_index])
+    share = np.where(tipping, 0.0, share)
     k = int(np.argmax(share))
+    tipped = sorted({analysis.motion.keyframes[s].name for s in samples.segment_index[tipping]})
+    detail = f"contacts {', '.join(analysis.motion.keyframes[samples.segment_index[k]].contacts) or 'none'}"
+    if tipped:
+        detail += f"; not judged while tipping over to {', '.join(repr(name) for name in tipped)}"
     results.append(
         CheckResult(
             "contact_support",
@@ -124,11 +129,7 @@ def motion_checks(analysis: MotionAnalysis) -> GaitReport:
             float(share[k]),
             MAX_RESIDUAL_SHARE,
             "ratio",
-            _where(
-                analysis,
-                k,
-                f"contacts {', '.join(analysis.motion.keyframes[samples.segment_index[k]].contacts) or 'none'}",
-            ),
+            _where(analysis, k, detail),
             "base wrench the declared contacts cannot carry (friction pyramid) / weight",
         )
     )

@@ -35,6 +35,8 @@ class Keyframe:
     rpy_torso_in_world_rad: np.ndarray
     contacts: tuple[str, ...]
     """Links on the ground while moving to this keyframe (the first one's: at the start)."""
+    tips: bool = False
+    """The move to this keyframe is a controlled tip-over (a roll)."""
 
 
 @dataclass(frozen=True)
@@ -169,7 +171,15 @@ def motion_from_spec(spec: KeyframeFile, document: YamlDocument, text: bytes | N
                 )
             )
         keyframes.append(
-            Keyframe(frame.name or f"keyframe {index}", time_s, frame.duration_s or 0.0, q, rpy, contacts)
+            Keyframe(
+                frame.name or f"keyframe {index}",
+                time_s,
+                frame.duration_s or 0.0,
+                q,
+                rpy,
+                contacts,
+                frame.tips,
+            )
         )
     if problems:
         raise InputError(problems)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import enum
 from typing import Annotated, Literal
 
-from pydantic import Field
+from pydantic import Field, StrictBool
 
 from gaitlab.phases.schema import Duration
 from runtime.config import Real, StrictModel
@@ -50,6 +50,12 @@ class KeyframeSpec(StrictModel):
         default=None,
         description="Torso roll, pitch, yaw in the world [deg] at this keyframe (pitch 90: face down, "
         "−90: face up); omitted: the previous keyframe's. Sets the gravity direction of the checks.",
+    )
+    tips: StrictBool = Field(
+        default=False,
+        description="The move to this keyframe tips the robot over onto the next keyframe's contacts (a "
+        "roll): a controlled fall, so the static `contact_support` check does not apply to it (the torque "
+        "check does).",
     )
     contacts: list[str] | None = Field(
         default=None,

@@ -150,4 +150,6 @@ def expand_motion_to_yaml(motion: Motion) -> str:
             f"    torso_rpy_deg: [{', '.join(repr(float(v)) for v in np.degrees(frame.rpy_torso_in_world_rad))}]",
             f"    contacts: [{', '.join(frame.contacts)}]",
         ]
+        if frame.tips:
+            lines.append("    tips: true")
     return "\n".join(lines) + "\n"
