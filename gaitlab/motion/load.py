@@ -143,12 +143,12 @@ def motion_from_spec(spec: KeyframeFile, document: YamlDocument, text: bytes | N
             (np.degrees(q) < low - LIMIT_SLACK_DEG) | (np.degrees(q) > high + LIMIT_SLACK_DEG)
         ):
             name = robot.joint_names[j]
-            key = (
+            located: tuple[str, str] = (
                 ("joints_deg", name) if name in frame.joints_deg else ("symmetric_deg", name.split("_", 1)[1])
             )
             problems.append(
                 document.problem(
-                    (*where, *key),
+                    (*where, *located),
                     f"{name}: expected an angle within [{low[j]:.1f}, {high[j]:.1f}] deg, found {np.degrees(q[j]):.1f}",
                 )
             )

@@ -68,7 +68,10 @@ class GetUpRun:
     time_to_stand_s: float | None
     events: list[GetUpEvent]
     torque_peak_ratio: float
+    """Largest |τ sent| / motor limit while the tables played (the guard saturates at 1)."""
     torque_peak_joint: str
+    torque_asked_peak_ratio: float
+    """Largest |PD + feed-forward| / motor limit the controller asked, before the guard saturated it."""
     final_tilt_rad: float
     last_state: RobotState
 
@@ -117,7 +120,8 @@ def get_up(
     until it stands, gives up or `time_limit_s` [s] has passed since `state`."""
     started_s = state.time_s
     deadline_s = started_s + time_limit_s
-    peak, peak_joint = 0.0, ""
+    peak, peak_joint, asked = 0.0, "", 0.0
+    limits = sim.robot.limits.torque_Nm
     trip_tilt = player.fall_tilt_rad
     while sequence.step in (Step.DAMPING, Step.GETTING_UP) and state.time_s < deadline_s:
         state = _damp_until_decided(sim, sequence, state, deadline_s)
@@ -134,6 +138,8 @@ def get_up(
         finally:
             player.fall_tilt_rad = trip_tilt
         state = result.last_state
+        requested = np.abs(result.log.tau_pd_Nm + result.log.tau_feedforward_Nm)[~result.log.damping] / limits
+        asked = max(asked, float(np.nanmax(requested, initial=0.0)))
         if result.torque_peak_ratio > peak:
             peak, peak_joint = result.torque_peak_ratio, result.torque_peak_joint
         if result.fell:
@@ -150,6 +156,7 @@ def get_up(
         events=list(sequence.events),
         torque_peak_ratio=peak,
         torque_peak_joint=peak_joint,
+        torque_asked_peak_ratio=asked,
         final_tilt_rad=tilt_of_quat_wxyz(state.quat_torso_to_world_wxyz),
         last_state=state,
     )

@@ -1,0 +1,83 @@
+"""Get-up trials in MuJoCo (`gaitlab getup`): the robot laid on the floor in random poses (face down,
+face up, on either side; random joint angles and yaw), then the on-board sequence (`runtime.getup`)
+stands it up through the project's `Player` with the get-up tables (docs/getup.md)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from runtime.errors import InputError
+from runtime.getup import TABLES, GetUp
+from runtime.player import Player
+from runtime.robot.model import Robot
+from runtime.sim.getup_run import GetUpRun, LyingStart, get_up, lay_down
+from runtime.sim.mujoco_backend import MujocoSim
+from runtime.table import SUFFIX, JointTable, read_table
+from runtime.table_validation import validate_table
+
+STARTS = (LyingStart.FACE_DOWN, LyingStart.FACE_UP, LyingStart.LEFT_SIDE, LyingStart.RIGHT_SIDE)
+"""Trials cycle through these starts."""
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One trial: how the robot was laid down and what the get-up did."""
+
+    index: int
+    start: LyingStart
+    run: GetUpRun
+
+
+def get_up_tables(robot: Robot, folder: Path) -> dict[str, JointTable]:
+    """The get-up tables (`runtime.getup.TABLES`) in `folder`, validated against `robot`."""
+    tables = {}
+    for name in TABLES:
+        path = folder / f"{name}{SUFFIX}"
+        if not path.is_file():
+            raise InputError.single(
+                path,
+                f"no table '{name}': export the get-up motions (gaitlab export examples/getup --out {folder})",
+            )
+        table = read_table(path)
+        validate_table(table, robot, path, robot.control_period_s)
+        tables[name] = table
+    return tables
+
+
+def run_trial(
+    robot: Robot, tables: dict[str, JointTable], index: int, seed: int, time_limit_s: float
+) -> Trial:
+    """Trial `index`: start `STARTS[index % 4]`, its pose drawn from `seed` + `index`."""
+    rng = np.random.default_rng(seed + index)
+    start = STARTS[index % len(STARTS)]
+    sim = MujocoSim(robot)
+    player = Player(robot, sim)
+    state = lay_down(sim, start, rng)
+    sequence = GetUp()
+    sequence.fell(state.time_s, f"laid down {start.name.lower()}")
+    run = get_up(sim, player, tables, state, sequence, time_limit_s)
+    return Trial(index, start, run)
+
+
+@dataclass(frozen=True)
+class TrialTask:
+    """One trial as a worker process gets it: where the robot and the tables are, and which trial."""
+
+    robot_folder: Path
+    tables_folder: Path
+    index: int
+    seed: int
+    time_limit_s: float
+
+
+def trial_of(task: TrialTask) -> Trial:
+    """`run_trial` of a `TrialTask` (in a worker process)."""
+    from runtime.robot.model import load_robot
+
+    robot = load_robot(task.robot_folder)
+    return run_trial(
+        robot, get_up_tables(robot, task.tables_folder), task.index, task.seed, task.time_limit_s
+    )
