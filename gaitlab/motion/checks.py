@@ -1,9 +1,10 @@
 """The checks of a keyframe motion: those of a gait that apply to a motion on arbitrary contacts.
 
 Joint positions and speeds within the limits, the joint torques of the motion with its declared contacts
-(`gaitlab.motion.contact_dynamics`, with gearbox friction) within the motors, and the contacts carrying
-the robot (the base wrench they cannot carry, against `MAX_RESIDUAL_SHARE` of its weight). The static
-CoM-in-polygon and ZMP checks of a walk assume the soles carry the robot: they do not apply to a robot
+(`gaitlab.motion.contact_dynamics`, with gearbox friction) within the motors, the contacts carrying
+the robot (the base wrench they cannot carry, against `MAX_RESIDUAL_SHARE` of its weight), and the
+declared contacts being where the floor is (`contact_geometry`: a keyframe cannot claim a contact its
+posture does not make). The static CoM-in-polygon and ZMP checks of a walk assume the soles carry the robot: they do not apply to a robot
 lying on its arms, thighs or torso, and the report says so (`not_applicable`) instead of leaving them out.
 """
 
@@ -20,6 +21,8 @@ from gaitlab.motion.load import Motion
 from gaitlab.motion.sample import MotionSamples
 from runtime.robot.model import Robot
 
+CONTACT_TOLERANCE_M = 0.03
+"""The declared contact links must touch one floor to this, and no other link reach this below it [m]."""
 MAX_RESIDUAL_SHARE = 0.05
 """The declared contacts must carry the robot: the base force they leave uncarried at most this share of
 its weight (and the moment at most this share of weight × 1 m)."""
@@ -131,6 +134,24 @@ def motion_checks(analysis: MotionAnalysis) -> GaitReport:
             "ratio",
             _where(analysis, k, detail),
             "base wrench the declared contacts cannot carry (friction pyramid) / weight",
+        )
+    )
+    geometry = np.where(tipping, 0.0, np.maximum(contact.contact_gap_m, contact.below_ground_m))
+    k = int(np.argmax(geometry))
+    detail = (
+        f"declared contacts {contact.contact_gap_m[k] * 100:.1f} cm apart in height, "
+        f"another link {contact.below_ground_m[k] * 100:.1f} cm below them"
+        + (f"; not judged while tipping over to {', '.join(repr(name) for name in tipped)}" if tipped else "")
+    )
+    results.append(
+        CheckResult(
+            "contact_geometry",
+            Status.PASS if geometry[k] <= CONTACT_TOLERANCE_M else Status.FAIL,
+            float(geometry[k]),
+            CONTACT_TOLERANCE_M,
+            "m",
+            _where(analysis, k, detail),
+            "the declared contacts can all touch one floor at the planned torso orientation, no other link below it",
         )
     )
     results += [

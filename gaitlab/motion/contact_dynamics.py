@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import nnls
 
-from gaitlab.motion.load import Motion, foot_links
+from gaitlab.motion.load import Motion, contact_links, foot_links
 from gaitlab.motion.sample import MotionSamples
 from runtime.maths.rotations import rpy_to_matrix
 from runtime.robot.model import Robot
@@ -53,6 +53,12 @@ class ContactTorques:
     total_force_N: np.ndarray
     residual: np.ndarray
     """(n, 6) uncarried base wrench, torso axes: force [N], moment about the torso origin [N·m]."""
+    contact_gap_m: np.ndarray
+    """(n,) how far the highest declared contact link's lowest point is above the lowest one's [m]: the
+    declared links cannot all touch one floor when this is large."""
+    below_ground_m: np.ndarray
+    """(n,) how far an undeclared link reaches below the declared contacts' floor [m] (it would touch
+    first)."""
 
 
 def shape_points_in_link(robot: Robot, link: str) -> np.ndarray:
@@ -104,9 +110,7 @@ def contact_torques(robot: Robot, motion: Motion, samples: MotionSamples) -> Con
     data = model.createData()
     nv_index = 6 + robot.pinocchio_q_index  # revolute joints: one velocity per configuration entry
     feet = foot_links(robot)
-    points_in_link = {
-        link: shape_points_in_link(robot, link) for kf in motion.keyframes for link in kf.contacts
-    }
+    points_in_link = {link: shape_points_in_link(robot, link) for link in contact_links(robot)}
     frame_of = {link: model.getFrameId(link) for link in points_in_link}
     pyramid = _pyramid(motion.friction_coefficient)
     n = len(samples.time_s)
@@ -115,6 +119,7 @@ def contact_torques(robot: Robot, motion: Motion, samples: MotionSamples) -> Con
     cop_feet = np.zeros((n, 2, 3))
     total = np.zeros((n, 3))
     residual = np.zeros((n, 6))
+    gap, below = np.zeros(n), np.zeros(n)
     q = pin.neutral(model)
     v = np.zeros(model.nv)
     a = np.zeros(model.nv)
@@ -127,9 +132,17 @@ def contact_torques(robot: Robot, motion: Motion, samples: MotionSamples) -> Con
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
         jacobians, owners = [], []
-        for link in motion.keyframes[samples.segment_index[k]].contacts:
-            placement = data.oMf[frame_of[link]]
-            world = points_in_link[link] @ placement.rotation.T + placement.translation
+        world_of = {
+            link: points @ data.oMf[frame_of[link]].rotation.T + data.oMf[frame_of[link]].translation
+            for link, points in points_in_link.items()
+        }
+        declared = motion.keyframes[samples.segment_index[k]].contacts
+        lowest = {link: float(world[:, 2].min()) for link, world in world_of.items()}
+        ground = min(lowest[link] for link in declared)
+        gap[k] = max(lowest[link] for link in declared) - ground
+        below[k] = max(ground - min(lowest.values()), 0.0)
+        for link in declared:
+            world = world_of[link]
             joint = model.frames[frame_of[link]].parentJoint
             origin = data.oMi[joint].translation
             jacobian = pin.getJointJacobian(model, data, joint, pin.LOCAL_WORLD_ALIGNED)
@@ -162,4 +175,4 @@ def contact_torques(robot: Robot, motion: Motion, samples: MotionSamples) -> Con
                 cop_feet[k, SIDES.index(side)] = data.oMf[
                     model.getFrameId(robot.sole_frame(side))
                 ].translation
-    return ContactTorques(tau, force_feet, cop_feet, total, residual)
+    return ContactTorques(tau, force_feet, cop_feet, total, residual, gap, below)

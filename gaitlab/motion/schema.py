@@ -54,8 +54,8 @@ class KeyframeSpec(StrictModel):
     tips: StrictBool = Field(
         default=False,
         description="The move to this keyframe tips the robot over onto the next keyframe's contacts (a "
-        "roll): a controlled fall, so the static `contact_support` check does not apply to it (the torque "
-        "check does).",
+        "roll): a controlled fall, so the static `contact_support` and `contact_geometry` checks do not "
+        "apply to it (the torque check does).",
     )
     contacts: list[str] | None = Field(
         default=None,
