@@ -10,8 +10,8 @@ description: Get up from lying face down (draft; fails contact_support while mov
 starts_from: face_down
 keyframes:
   - name: lying
-    torso_rpy_deg: [0, 90, 0]
-    contacts: [torso, left_thigh, right_thigh, left_shank, right_shank]
+    torso_rpy_deg: [0, 91, 0]
+    contacts: [torso, left_foot, right_foot]
   - name: knees under
     duration_s: 1.5
     symmetric_deg: {hip_pitch: -100, knee: 129, ankle_pitch: 44}

@@ -10,7 +10,7 @@ starts_from: face_up
 keyframes:
   - name: lying
     torso_rpy_deg: [0, -90, 0]
-    contacts: [torso, left_thigh, right_thigh, left_shank, right_shank]
+    contacts: [torso, left_foot, right_foot]
   - name: sit up
     duration_s: 1.5
     symmetric_deg: {hip_pitch: -90, shoulder_pitch: -90}

@@ -139,7 +139,7 @@ def motion_checks(analysis: MotionAnalysis) -> GaitReport:
     geometry = np.where(tipping, 0.0, np.maximum(contact.contact_gap_m, contact.below_ground_m))
     k = int(np.argmax(geometry))
     detail = (
-        f"declared contacts {contact.contact_gap_m[k] * 100:.1f} cm apart in height, "
+        f"weight-bearing contacts {contact.contact_gap_m[k] * 100:.1f} cm apart in height, "
         f"another link {contact.below_ground_m[k] * 100:.1f} cm below them"
         + (f"; not judged while tipping over to {', '.join(repr(name) for name in tipped)}" if tipped else "")
     )
@@ -151,7 +151,7 @@ def motion_checks(analysis: MotionAnalysis) -> GaitReport:
             CONTACT_TOLERANCE_M,
             "m",
             _where(analysis, k, detail),
-            "the declared contacts can all touch one floor at the planned torso orientation, no other link below it",
+            "the contacts bearing weight touch one floor at the planned torso orientation, no other link below it",
         )
     )
     results += [

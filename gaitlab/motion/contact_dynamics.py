@@ -37,6 +37,8 @@ RIM_POINTS = 8
 FORCE_REGULARISATION = 1e-6
 """Weight of |λ|² in the force solve (relative to the wrench residual [N, N·m])."""
 PYRAMID_EDGES = 4
+BEARING_SHARE = 0.01
+"""A declared link bears weight when the ground pushes it with more than this share of the weight."""
 
 
 @dataclass(frozen=True)
@@ -54,11 +56,10 @@ class ContactTorques:
     residual: np.ndarray
     """(n, 6) uncarried base wrench, torso axes: force [N], moment about the torso origin [N·m]."""
     contact_gap_m: np.ndarray
-    """(n,) how far the highest declared contact link's lowest point is above the lowest one's [m]: the
-    declared links cannot all touch one floor when this is large."""
+    """(n,) of the declared links that bear weight (`BEARING_SHARE`), how far the highest one's lowest
+    point is above the lowest one's [m]: they cannot all touch one floor when this is large."""
     below_ground_m: np.ndarray
-    """(n,) how far an undeclared link reaches below the declared contacts' floor [m] (it would touch
-    first)."""
+    """(n,) how far any link reaches below the weight-bearing links' floor [m] (it would touch first)."""
 
 
 def shape_points_in_link(robot: Robot, link: str) -> np.ndarray:
@@ -113,6 +114,7 @@ def contact_torques(robot: Robot, motion: Motion, samples: MotionSamples) -> Con
     points_in_link = {link: shape_points_in_link(robot, link) for link in contact_links(robot)}
     frame_of = {link: model.getFrameId(link) for link in points_in_link}
     pyramid = _pyramid(motion.friction_coefficient)
+    weight_N = pin.computeTotalMass(model) * float(np.linalg.norm(model.gravity.linear))
     n = len(samples.time_s)
     tau = np.zeros((n, robot.nq))
     force_feet = np.zeros((n, 2, 3))
@@ -138,9 +140,6 @@ def contact_torques(robot: Robot, motion: Motion, samples: MotionSamples) -> Con
         }
         declared = motion.keyframes[samples.segment_index[k]].contacts
         lowest = {link: float(world[:, 2].min()) for link, world in world_of.items()}
-        ground = min(lowest[link] for link in declared)
-        gap[k] = max(lowest[link] for link in declared) - ground
-        below[k] = max(ground - min(lowest.values()), 0.0)
         for link in declared:
             world = world_of[link]
             joint = model.frames[frame_of[link]].parentJoint
@@ -162,6 +161,14 @@ def contact_torques(robot: Robot, motion: Motion, samples: MotionSamples) -> Con
             joint_part = np.einsum("pjv,pj->v", stacked[:, :, nv_index], forces)
         else:
             forces, carried, joint_part = np.zeros((0, 3)), np.zeros(6), np.zeros(robot.nq)
+        loads: dict[str, float] = {}
+        for p, (owner, _) in enumerate(owners):
+            loads[owner] = loads.get(owner, 0.0) + float(forces[p][2])
+        bearing = [link for link, load in loads.items() if load > BEARING_SHARE * weight_N]
+        if bearing:
+            ground = min(lowest[link] for link in bearing)
+            gap[k] = max(lowest[link] for link in bearing) - ground
+            below[k] = max(ground - min(lowest.values()), 0.0)
         residual[k] = base - carried
         tau[k] = generalized[nv_index] - joint_part + robot.armature_kgm2 * samples.qdd_rad_s2[k]
         total[k] = forces.sum(axis=0)
