@@ -31,20 +31,23 @@ class Trial:
     run: GetUpRun
 
 
-def get_up_tables(robot: Robot, folder: Path) -> dict[str, JointTable]:
-    """The get-up tables (`runtime.getup.TABLES`) in `folder`, validated against `robot`."""
-    tables = {}
+def get_up_tables(robot: Robot, folder: Path) -> tuple[dict[str, JointTable], dict[str, str]]:
+    """The get-up tables (`runtime.getup.TABLES`) in `folder` that the runtime accepts for `robot`, and
+    why each other one is refused (as the robot would refuse it at start-up)."""
+    tables, refused = {}, {}
     for name in TABLES:
         path = folder / f"{name}{SUFFIX}"
         if not path.is_file():
-            raise InputError.single(
-                path,
-                f"no table '{name}': export the get-up motions (gaitlab export examples/getup --out {folder})",
-            )
-        table = read_table(path)
-        validate_table(table, robot, path, robot.control_period_s)
+            refused[name] = f"no table {path} (gaitlab export examples/getup --out {folder})"
+            continue
+        try:
+            table = read_table(path)
+            validate_table(table, robot, path, robot.control_period_s)
+        except InputError as error:
+            refused[name] = str(error).replace("\n", "; ")
+            continue
         tables[name] = table
-    return tables
+    return tables, refused
 
 
 def run_trial(
@@ -79,5 +82,5 @@ def trial_of(task: TrialTask) -> Trial:
 
     robot = load_robot(task.robot_folder)
     return run_trial(
-        robot, get_up_tables(robot, task.tables_folder), task.index, task.seed, task.time_limit_s
+        robot, get_up_tables(robot, task.tables_folder)[0], task.index, task.seed, task.time_limit_s
     )

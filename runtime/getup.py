@@ -180,6 +180,12 @@ class GetUp:
         self._log("side_down", time_s, side.value)
         self._log("getting_up", time_s, f"playing {self.table}")
 
+    def table_refused(self, time_s: float, why: str) -> None:
+        """The table chosen is not on board or was refused at start-up: nothing to play, give up."""
+        if self.step is Step.GETTING_UP:
+            self._log("gave_up", time_s, f"no usable table {self.table}: {why}")
+            self.step, self.table = Step.GAVE_UP, None
+
     def tables_to_play(self) -> list[str]:
         """The table to play now (empty unless `GETTING_UP`)."""
         return [self.table] if self.step is Step.GETTING_UP and self.table is not None else []

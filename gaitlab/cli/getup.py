@@ -36,7 +36,9 @@ def run(args: argparse.Namespace) -> int:
     from runtime.robot.model import load_robot
 
     robot = load_robot(args.robot)
-    get_up_tables(robot, args.tables)  # bad tables are refused before any trial starts
+    _, refused = get_up_tables(robot, args.tables)
+    for name, why in refused.items():
+        print(f"refused {name}: {why}")
     tasks = [
         TrialTask(robot.folder, args.tables, index, args.seed, args.time_limit) for index in range(args.count)
     ]

@@ -50,10 +50,10 @@ def lay_down(sim: MujocoSim, start: LyingStart, rng: np.random.Generator) -> Rob
     robot = sim.robot
     low, high = robot.limits.lower_rad, robot.limits.upper_rad
     q = np.clip(rng.uniform(-1, 1, robot.nq) * JOINT_SPREAD * (high - low) / 2, low, high)
-    sim.reset(q)
+    sim.reset(robot.q_standing_rad)
     roll, pitch = (np.radians(angle + rng.uniform(-10, 10)) for angle in start.value)
     rotation = rpy_to_matrix(np.array([roll, pitch, rng.uniform(-math.pi, math.pi)]))
-    state = sim.place_base(np.array([0.0, 0.0, 0.35]), pin.Quaternion(rotation).coeffs()[[3, 0, 1, 2]])
+    state = sim.place(np.array([0.0, 0.0, 0.35]), pin.Quaternion(rotation).coeffs()[[3, 0, 1, 2]], q)
     zero = np.zeros(robot.nq)
     for k in range(round(SETTLE_S / sim.period_s)):
         state = sim.step(JointCommand(k, CommandMode.DAMPING, zero))
@@ -127,7 +127,11 @@ def get_up(
         state = _damp_until_decided(sim, sequence, state, deadline_s)
         if sequence.step is not Step.GETTING_UP:
             break
-        table = tables[sequence.tables_to_play()[0]]
+        name = sequence.tables_to_play()[0]
+        if name not in tables:
+            sequence.table_refused(state.time_s, "not among the accepted get-up tables")
+            break
+        table = tables[name]
         watch = _fall_watch(player, table, round(GET_UP_RAMP_S / sim.period_s))
         player.supervisor.reset(state.time_s)
         player.fall_tilt_rad = math.pi

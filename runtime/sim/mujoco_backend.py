@@ -57,12 +57,13 @@ class MujocoSim:
         self._sequence = 0
         return self.read()
 
-    def place_base(self, position_m: np.ndarray, quat_wxyz: np.ndarray) -> RobotState:
-        """Put the torso at `position_m` [m] and orientation `quat_wxyz` in the world, at rest (a robot
-        dropped onto the floor lying, `runtime.sim.getup_run`)."""
+    def place(self, position_m: np.ndarray, quat_wxyz: np.ndarray, q_rad: np.ndarray) -> RobotState:
+        """Put the torso at `position_m` [m] and orientation `quat_wxyz` in the world and the joints at
+        `q_rad`, at rest (a robot dropped onto the floor lying, `runtime.sim.getup_run`)."""
         base = self._base_qpos
         self.data.qpos[base : base + 3] = position_m
         self.data.qpos[base + 3 : base + 7] = quat_wxyz
+        self.data.qpos[self._qpos_index] = q_rad
         self.data.qvel[:] = 0.0
         mujoco.mj_forward(self.model, self.data)
         return self.read()
