@@ -55,6 +55,9 @@ class ContactTorques:
     total_force_N: np.ndarray
     residual: np.ndarray
     """(n, 6) uncarried base wrench, torso axes: force [N], moment about the torso origin [N·m]."""
+    points: list[tuple[tuple[str, ...], np.ndarray, np.ndarray]]
+    """Per sample: the contact points' links, positions [m] (p, 3) in the torso-origin frame with world
+    axes, and the ground's forces on them [N] (p, 3), world axes."""
     contact_gap_m: np.ndarray
     """(n,) of the declared links that bear weight (`BEARING_SHARE`), how far the highest one's lowest
     point is above the lowest one's [m]: they cannot all touch one floor when this is large."""
@@ -122,6 +125,7 @@ def contact_torques(robot: Robot, motion: Motion, samples: MotionSamples) -> Con
     total = np.zeros((n, 3))
     residual = np.zeros((n, 6))
     gap, below = np.zeros(n), np.zeros(n)
+    points: list[tuple[tuple[str, ...], np.ndarray, np.ndarray]] = []
     q = pin.neutral(model)
     v = np.zeros(model.nv)
     a = np.zeros(model.nv)
@@ -170,6 +174,13 @@ def contact_torques(robot: Robot, motion: Motion, samples: MotionSamples) -> Con
             gap[k] = max(lowest[link] for link in bearing) - ground
             below[k] = max(ground - min(lowest.values()), 0.0)
         residual[k] = base - carried
+        points.append(
+            (
+                tuple(o for o, _ in owners),
+                np.array([p for _, p in owners]).reshape(-1, 3),
+                np.asarray(forces).reshape(-1, 3),
+            )
+        )
         tau[k] = generalized[nv_index] - joint_part + robot.armature_kgm2 * samples.qdd_rad_s2[k]
         total[k] = forces.sum(axis=0)
         for link, side in feet.items():
@@ -182,4 +193,4 @@ def contact_torques(robot: Robot, motion: Motion, samples: MotionSamples) -> Con
                 cop_feet[k, SIDES.index(side)] = data.oMf[
                     model.getFrameId(robot.sole_frame(side))
                 ].translation
-    return ContactTorques(tau, force_feet, cop_feet, total, residual, gap, below)
+    return ContactTorques(tau, force_feet, cop_feet, total, residual, points, gap, below)
