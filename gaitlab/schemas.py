@@ -6,6 +6,7 @@ import json
 
 from pydantic import BaseModel
 
+from gaitlab.motion.schema import KeyframeFile
 from gaitlab.phases.schema import PhaseFile
 from runtime.robot.description import RobotDescription
 from runtime.robot.description_v2 import RobotDescriptionV2
@@ -14,6 +15,7 @@ from runtime.soccer.vision import VisionConfig
 
 SCHEMAS: dict[str, type[BaseModel]] = {
     "phase-file": PhaseFile,
+    "keyframes": KeyframeFile,
     "robot": RobotDescription,
     "robot-v2": RobotDescriptionV2,
     "field": FieldDescription,
