@@ -16,7 +16,7 @@ import math
 import os
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
@@ -109,6 +109,15 @@ def find_tables(folder: Path, gaits: tuple[str, ...] = DEFAULT_GAITS) -> dict[st
     return found
 
 
+def find_getup_tables(folder: Path, robot_name: str) -> tuple[dict[str, Path], dict[str, str]]:
+    """The get-up tables in `folder` the runtime accepts for the robot, and why the others are refused."""
+    from gaitlab.getup_trials import get_up_tables
+    from runtime.robot.model import load_robot
+
+    accepted, refused = get_up_tables(load_robot(robot_name), folder)
+    return {name: folder / f"{name}{SUFFIX}" for name in accepted}, refused
+
+
 @dataclass(frozen=True)
 class EpisodeSpec:
     """One episode to run: its start in F (robot x, y [m], yaw [rad]; ball x, y [m]) and settings."""
@@ -128,6 +137,10 @@ class EpisodeSpec:
     spread of `WRONG_GUESS_STD_M` and `WRONG_GUESS_STD_RAD`; None: at the true start."""
     frame_rate_hz: float = 0.0
     """Frames while the tables play [Hz]; 0: only after every decision (`SimulatedEpisode`)."""
+    push: bool = False
+    """Random pushes that topple the robot (`runtime.sim.pushes`)."""
+    getup_tables: dict[str, str] = field(default_factory=dict)
+    """The get-up tables the runtime accepted, by name: with them a fall is got up from."""
 
 
 @dataclass(frozen=True)
@@ -168,6 +181,16 @@ class EpisodeSummary:
     """The left camera's true angular speed at every frame taken while a table played [rad/s]."""
     camera_pose_errors: list[tuple[float, float]]
     """At those frames: the measured camera pose in R against the truth, (position [m], angle [rad])."""
+    events: list[tuple[float, str, str]] = field(default_factory=list)
+    """Pushes, falls and every step of getting up: (time [s], what, detail)."""
+
+    @property
+    def falls(self) -> int:
+        return sum(what == "fell" for _, what, _ in self.events) or int(self.outcome == "fell")
+
+    @property
+    def got_up(self) -> int:
+        return sum(what == "player_may_continue" for _, what, _ in self.events)
 
     def line(self) -> str:
         x, y, yaw = self.robot_xy_yaw
@@ -176,6 +199,11 @@ class EpisodeSummary:
             f"episode {self.index:2d}: robot ({x:+.2f}, {y:+.2f}, {math.degrees(yaw):+4.0f} deg) ball ({bx:+.2f}, {by:+.2f}): "
             f"{self.outcome:8s} {self.time_s:6.0f} s simulated ({self.wall_s:4.0f} s wall, {self.time_s / self.wall_s:4.1f}x real time), "
             f"{self.tables} tables, {self.kicks} kicks, pose error {self.localization_error_m:.2f} m"
+            + (
+                f"; pushes {sum(w == 'push' for _, w, _ in self.events)}, falls {self.falls}, got up {self.got_up}"
+                if self.events
+                else ""
+            )
         )
 
 
@@ -194,6 +222,7 @@ def run_episode(spec: EpisodeSpec) -> EpisodeSummary:
     started = time.perf_counter()
     robot = load_robot(spec.robot_name)
     tables = {name: read_table(Path(path)) for name, path in spec.tables.items()}  # validated by the caller
+    getup_tables = {name: read_table(Path(path)) for name, path in spec.getup_tables.items()}
     episode = SimulatedEpisode(
         robot,
         load_field(spec.field_name),
@@ -206,6 +235,8 @@ def run_episode(spec: EpisodeSpec) -> EpisodeSummary:
         role=spec.role,
         keep_frames=spec.record is not None,
         frame_rate_hz=spec.frame_rate_hz,
+        pushes=spec.push,
+        getup_tables=getup_tables if spec.push else None,
     )
     try:
         result = episode.run(spec.time_limit_s)
@@ -240,6 +271,7 @@ def run_episode(spec: EpisodeSpec) -> EpisodeSummary:
         list(episode.tracking),
         list(episode.camera_rates_rad_s),
         list(episode.camera_pose_errors),
+        [(event.time_s, event.what, event.detail) for event in episode.events],
     )
 
 
@@ -269,6 +301,8 @@ def episode_specs(
     record: Path | None,
     pose_error: tuple[float, float, float] | None = None,
     frame_rate_hz: float = 0.0,
+    push: bool = False,
+    getup_tables: dict[str, Path] | None = None,
 ) -> list[EpisodeSpec]:
     """`count` episodes from `runtime.sim.episode.random_starts(seed)`; the first is recorded if `record`."""
     from runtime.sim.episode import random_starts
@@ -289,6 +323,8 @@ def episode_specs(
             str(record) if record is not None and index == 0 else None,
             pose_error,
             frame_rate_hz,
+            push,
+            {name: str(path) for name, path in (getup_tables or {}).items()},
         )
         for index, (robot, ball) in enumerate(starts)
     ]

@@ -72,6 +72,12 @@ def register(commands: Subcommands) -> None:
         help="frames while the tables play, with their planned motion as odometry between frames "
         "(vision while walking); 0: only after every decision (default: 0)",
     )
+    episodes.add_argument(
+        "--push",
+        action="store_true",
+        help="push the robot over at random; it gets up with the get-up tables in --tables and plays on "
+        "(docs/getup.md)",
+    )
     episodes.set_defaults(run=run)
 
 
@@ -92,6 +98,7 @@ def run(args: argparse.Namespace) -> int:
         pose_error,
         executor=executor_from(args, "spawn"),
         frame_rate_hz=args.frame_rate,
+        push=args.push,
     )
 
 
@@ -109,10 +116,11 @@ def run_episodes(
     field_name: str = "robocup_2012_adult",
     executor: Executor | None = None,
     frame_rate_hz: float = 0.0,
+    push: bool = False,
 ) -> int:
     """Run the episodes, print each as it ends and the score; write `json_out`. Exit 1 on a fall or an
     own goal."""
-    from gaitlab.episodes import episode_specs, find_tables, run_episodes, validate_tables
+    from gaitlab.episodes import episode_specs, find_getup_tables, find_tables, run_episodes, validate_tables
 
     if count < 1:
         raise UsageError(f"--count must be at least 1, found {count}")
@@ -120,8 +128,24 @@ def run_episodes(
         raise UsageError(f"--time-limit must be positive, found {time_limit_s}")
     tables = find_tables(tables_folder)
     validate_tables(tables, robot_name)
+    getup_tables: dict[str, Path] = {}
+    if push:
+        getup_tables, refused = find_getup_tables(tables_folder, robot_name)
+        for name, why in refused.items():
+            print(f"get-up table {name} refused: {why}", file=sys.stderr)
     specs = episode_specs(
-        count, seed, time_limit_s, role, robot_name, field_name, tables, record, pose_error, frame_rate_hz
+        count,
+        seed,
+        time_limit_s,
+        role,
+        robot_name,
+        field_name,
+        tables,
+        record,
+        pose_error,
+        frame_rate_hz,
+        push,
+        getup_tables,
     )
     print(
         f"{count} {role} episode(s) in MuJoCo, up to {time_limit_s:.0f} s each, {jobs} worker(s); tables from {tables_folder}/",
@@ -168,6 +192,14 @@ def _print_score(
                 f"{refused} partly hidden detection(s) refused"
             )
     _print_tracking(summaries)
+    pushed = [s for s in summaries if s.events]
+    if pushed:
+        fallen = [s for s in pushed if s.falls]
+        print(
+            f"  pushes: {sum(w == 'push' for s in pushed for _, w, _ in s.events)}, falls {sum(s.falls for s in pushed)}, "
+            f"got up {sum(s.got_up for s in pushed)}; fell at least once and still scored: "
+            f"{sum(s.outcome == 'goal' for s in fallen)} of {len(fallen)}"
+        )
     for summary in summaries:
         if summary.record:
             print(f"wrote {summary.record} (open with: rerun {summary.record})")

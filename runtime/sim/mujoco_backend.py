@@ -57,6 +57,11 @@ class MujocoSim:
         self._sequence = 0
         return self.read()
 
+    @property
+    def torso_body(self) -> int:
+        """MuJoCo id of the base link's body (where a push is applied, `runtime.sim.pushes`)."""
+        return self._base_body
+
     def place(self, position_m: np.ndarray, quat_wxyz: np.ndarray, q_rad: np.ndarray) -> RobotState:
         """Put the torso at `position_m` [m] and orientation `quat_wxyz` in the world and the joints at
         `q_rad`, at rest (a robot dropped onto the floor lying, `runtime.sim.getup_run`)."""

@@ -12,7 +12,9 @@ measured joints and the IMU; the right camera's ball cross-checks the left's dis
 
 The referee watches the ball every `REFEREE_EVERY` control periods: a goal or own goal ends the episode
 when the table that caused it ends; a ball out of the field is put back 0.3 m inside at the end of the
-table. A supervisor trip for a fall ends the episode as "fell". Frames and units as `runtime.sim.episode`.
+table. A supervisor trip for a fall ends the episode as "fell", unless it has get-up tables: then the
+on-board get-up sequence runs and the episode goes on when the robot stands (`runtime.sim.pushes`, which
+also pushes the robot over at random with `pushes`). Frames and units as `runtime.sim.episode`.
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ from runtime.robot.side import SIDES
 from runtime.sim.episode import STATIC_BALL, Episode, Outcome
 from runtime.sim.field_scene import build_field_scene, camera_pose_from_mujoco, place_robot
 from runtime.sim.mujoco_backend import MujocoSim
+from runtime.sim.pushes import EpisodeEvent, EpisodeGetUp, RandomPushes
 from runtime.soccer.field import FieldDescription, RobotPose
 from runtime.soccer.localization import LocalizationParameters, ParticleFilter
 from runtime.soccer.odometry import TableOdometry
@@ -108,6 +111,8 @@ class SimulatedEpisode(Episode):
         role: Literal["attacker", "defender"] = "attacker",
         keep_frames: bool = False,
         frame_rate_hz: float = 0.0,
+        pushes: bool = False,
+        getup_tables: Mapping[str, JointTable] | None = None,
     ):
         if frame_rate_hz < 0.0 or not math.isfinite(frame_rate_hz):
             raise ConfigurationError(f"expected a frame rate of 0 (off) or more [Hz], found {frame_rate_hz}")
@@ -181,6 +186,12 @@ class SimulatedEpisode(Episode):
         self._ramp_rows = round(CONTINUE_RAMP_S / self.sim.period_s)
         self._camera_site = model.site(self.camera).id
         self._verdict: Outcome | None = None
+        self.pushes = RandomPushes(self.sim, np.random.default_rng(rng.integers(2**32))) if pushes else None
+        """Random pushes on the torso (`runtime.sim.pushes`), or None."""
+        self.getup = None if getup_tables is None else EpisodeGetUp(self.sim, self.player, getup_tables)
+        """Getting up after a fall (`runtime.sim.pushes`); None: a fall ends the episode."""
+        self.events: list[EpisodeEvent] = []
+        """Pushes, falls and every step of getting up, in time order."""
 
     def close(self) -> None:
         self.renderer.close()
@@ -204,7 +215,9 @@ class SimulatedEpisode(Episode):
     # -- acting ---------------------------------------------------------------------------------
 
     def _watch(self, k: int, state: RobotState) -> None:
-        """The referee (and the path log), run by the player before every command."""
+        """The referee (and the path log, and the pushes), run by the player before every command."""
+        if self.pushes is not None and (push := self.pushes.apply(state.time_s)) is not None:
+            self.events.append(push)
         if k % REFEREE_EVERY == 0 and self._verdict is None:
             verdict = self.referee.judge(self.ball_xy_m())
             if verdict == "goal" or verdict == "own_goal":
@@ -279,16 +292,32 @@ class SimulatedEpisode(Episode):
         targets = dict(zip(self.head_joints, (decision.head_yaw_rad, decision.head_pitch_rad), strict=True))
         self._odometry = TableOdometry(table) if math.isfinite(self.frame_period_s) else None
         result = self.player.play(
-            [table], duration_s, each_period=self._watch, start=self.state, joint_targets_rad=targets
+            [table],
+            duration_s,
+            each_period=self._watch,
+            start=self.state,
+            joint_targets_rad=targets,
+            stop_when_safe=self.getup is not None,
         )
         self.state = result.last_state
         if result.fell:
-            return "fell"
+            return self._after_fall(result.safety_events[-1].detail)
         if self._verdict is not None:
             return self._verdict
         if self.referee.judge(self.ball_xy_m()) == "out":
             self._put_ball(self.referee.put_back(self.ball_xy_m()))
         return None
+
+    def _after_fall(self, detail: str) -> Outcome | None:
+        """A fall: the episode ends ("fell") unless the robot gets up (`getup_tables`), then it goes on."""
+        if self.getup is None:
+            return "fell"
+        if self.pushes is not None:
+            self.pushes.stop()
+        before = len(self.getup.events)
+        stood, self.state = self.getup.after_fall(self.state, detail)
+        self.events.extend(self.getup.events[before:])
+        return None if stood else "fell"
 
     def _put_ball(self, xy_m: np.ndarray) -> None:
         data = self.sim.data
