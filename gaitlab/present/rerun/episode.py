@@ -79,6 +79,7 @@ def record_episode(episode: SimulatedEpisode, result: EpisodeResult, out: Path) 
     for frame in episode.frames:
         _log_frame(rec, episode, frame)
     _log_steps(rec, episode, result)
+    _log_events(rec, episode)
     _log_tracking(rec, episode)
     close_recording(rec, False)
     return out
@@ -246,6 +247,16 @@ def _view_wedge(episode: SimulatedEpisode, frame: Frame, truth: np.ndarray) -> n
     half = float(np.arctan(width / (2 * episode.detector.camera.fx)))
     edges = [apex + VIEW_RAY_M * np.array([np.cos(yaw + a), np.sin(yaw + a)]) for a in (half, -half)]
     return np.array([edges[0], apex, edges[1]])
+
+
+def _log_events(rec: rr.RecordingStream, episode: SimulatedEpisode) -> None:
+    """Pushes, falls and the steps of getting up (`gaitlab episodes --push`), beside the decisions."""
+    import rerun as rr
+
+    for event in episode.events:
+        rec.set_time(TIMELINE, duration=event.time_s)
+        level = "WARN" if event.what in ("push", "fell", "get_up_failed", "gave_up") else "INFO"
+        rec.log("strategy/robot", rr.TextLog(f"{event.what}: {event.detail}", level=level))
 
 
 def _log_steps(rec: rr.RecordingStream, episode: SimulatedEpisode, result: EpisodeResult) -> None:
