@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -13,13 +14,14 @@ from runtime.errors import InputError
 from runtime.getup import TABLES, GetUp
 from runtime.player import Player
 from runtime.robot.model import Robot
-from runtime.sim.getup_run import GetUpRun, LyingStart, get_up, lay_down
-from runtime.sim.mujoco_backend import MujocoSim
 from runtime.table import SUFFIX, JointTable, read_table
 from runtime.table_validation import validate_table
 
-STARTS = (LyingStart.FACE_DOWN, LyingStart.FACE_UP, LyingStart.LEFT_SIDE, LyingStart.RIGHT_SIDE)
-"""Trials cycle through these starts."""
+if TYPE_CHECKING:
+    from runtime.sim.getup_run import GetUpRun, LyingStart
+
+STARTS = ("FACE_DOWN", "FACE_UP", "LEFT_SIDE", "RIGHT_SIDE")
+"""Trials cycle through these starts (`runtime.sim.getup_run.LyingStart`)."""
 
 
 @dataclass(frozen=True)
@@ -54,8 +56,11 @@ def run_trial(
     robot: Robot, tables: dict[str, JointTable], index: int, seed: int, time_limit_s: float
 ) -> Trial:
     """Trial `index`: start `STARTS[index % 4]`, its pose drawn from `seed` + `index`."""
+    from runtime.sim.getup_run import LyingStart, get_up, lay_down
+    from runtime.sim.mujoco_backend import MujocoSim
+
     rng = np.random.default_rng(seed + index)
-    start = STARTS[index % len(STARTS)]
+    start = LyingStart[STARTS[index % len(STARTS)]]
     sim = MujocoSim(robot)
     player = Player(robot, sim)
     state = lay_down(sim, start, rng)
