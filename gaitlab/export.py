@@ -180,13 +180,7 @@ def encode_one(task: ExportTask) -> Encoded:
         extra = simulation_checks(analysis.robot, table, encode_table(table), task.survival)
         report = GaitReport(report.gait, report.source, report.results + tuple(extra))
         table = build_table(analysis, report)
-    files = tuple(
-        (f"{gait.name}{SUFFIX}", encode_table(table))
-        if kind == "npz"
-        else (f"{gait.name}.table.csv", encode_csv(table))
-        for kind in task.formats
-    )
-    return Encoded(task.source, files, report, time.perf_counter() - started)
+    return Encoded(task.source, _files(gait.name, table, task.formats), report, time.perf_counter() - started)
 
 
 def _encode_motion(task: ExportTask, started: float) -> Encoded:
@@ -198,13 +192,18 @@ def _encode_motion(task: ExportTask, started: float) -> Encoded:
     analysis = analyse_motion(load_motion(task.source, task.text))
     report = motion_checks(analysis)
     table = build_motion_table(analysis, report)
-    files = tuple(
-        (f"{analysis.motion.name}{SUFFIX}", encode_table(table))
-        if kind == "npz"
-        else (f"{analysis.motion.name}.table.csv", encode_csv(table))
-        for kind in task.formats
-    )
+    files = _files(analysis.motion.name, table, task.formats)
     return Encoded(task.source, files, report, time.perf_counter() - started)
+
+
+def _files(name: str, table: JointTable, formats: tuple[str, ...]) -> tuple[tuple[str, bytes], ...]:
+    """The output files of one table: (file name, contents) per format."""
+    return tuple(
+        (f"{name}{SUFFIX}", encode_table(table))
+        if kind == "npz"
+        else (f"{name}.table.csv", encode_csv(table))
+        for kind in formats
+    )
 
 
 def _written(encoded: Encoded, out_dir: Path) -> ExportResult:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import enum
 import math
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -117,17 +118,40 @@ def ratio_at_most_one(
 ) -> CheckResult:
     """Pass when |values| / limits (samples × joints) stays at most 1; names the worst joint."""
     ratio = np.abs(values) / limits
+    return worst_ratio(
+        name,
+        ratio,
+        values,
+        limits,
+        unit,
+        description,
+        analysis.robot.joint_names,
+        lambda k, d: where(analysis, k, d),
+    )
+
+
+def worst_ratio(
+    name: str,
+    ratio: np.ndarray,
+    values: np.ndarray,
+    limits: np.ndarray,
+    unit: str,
+    description: str,
+    joint_names: tuple[str, ...],
+    where_of: Callable[[int, str], Where],
+) -> CheckResult:
+    """Pass when `ratio` (samples × joints; NaN the worst) stays at most 1; names the worst joint, its
+    value of `values` against `limits` in `unit`, and where (`where_of(sample, detail)`)."""
     ratio = np.where(np.isnan(ratio), np.inf, ratio)
     k, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
-    joint = analysis.robot.joint_names[int(j)]
     worst = float(ratio[k, j])
-    detail = f"{joint}: {values[k, j]:+.3f} {unit} of ±{limits[j]:.3f}"
+    detail = f"{joint_names[int(j)]}: {values[k, j]:+.3f} {unit} of ±{limits[j]:.3f}"
     return CheckResult(
         name,
         Status.PASS if worst <= 1.0 else Status.FAIL,
         worst,
         1.0,
         "ratio",
-        where(analysis, int(k), detail),
+        where_of(int(k), detail),
         description,
     )

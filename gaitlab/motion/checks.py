@@ -10,11 +10,12 @@ lying on its arms, thighs or torso, and the report says so (`not_applicable`) in
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
 
-from gaitlab.checks.result import CheckResult, GaitReport, Status, Where
+from gaitlab.checks.result import CheckResult, GaitReport, Status, Where, worst_ratio
 from gaitlab.model.dynamics import motor_torque_ratio
 from gaitlab.motion.contact_dynamics import ContactTorques
 from gaitlab.motion.load import Motion
@@ -50,33 +51,11 @@ def _where(analysis: MotionAnalysis, k: int, detail: str) -> Where:
     return Where(float(analysis.samples.time_s[k]), segment, analysis.motion.keyframes[segment].name, detail)
 
 
-def _ratio(
-    analysis: MotionAnalysis,
-    name: str,
-    ratio: np.ndarray,
-    values: np.ndarray,
-    limits: np.ndarray,
-    unit: str,
-    description: str,
-) -> CheckResult:
-    k, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
-    worst = float(ratio[k, j])
-    detail = f"{analysis.robot.joint_names[int(j)]}: {values[k, j]:+.3f} {unit} of ±{limits[j]:.3f}"
-    return CheckResult(
-        name,
-        Status.PASS if worst <= 1.0 else Status.FAIL,
-        worst,
-        1.0,
-        "ratio",
-        _where(analysis, int(k), detail),
-        description,
-    )
-
-
 def motion_checks(analysis: MotionAnalysis) -> GaitReport:
     """Every check of a keyframe motion, and the ones that do not apply."""
     robot, samples, contact = analysis.robot, analysis.samples, analysis.contact
     limits = robot.limits
+    where_of = functools.partial(_where, analysis)
     room = np.minimum(samples.q_rad - limits.lower_rad, limits.upper_rad - samples.q_rad)
     k, j = (int(i) for i in np.unravel_index(int(np.argmin(room)), room.shape))
     results = [
@@ -89,23 +68,25 @@ def motion_checks(analysis: MotionAnalysis) -> GaitReport:
             _where(analysis, k, f"{robot.joint_names[j]} at {np.degrees(samples.q_rad[k, j]):.1f} deg"),
             "distance to the nearest joint position limit",
         ),
-        _ratio(
-            analysis,
+        worst_ratio(
             "joint_velocity_limits",
             np.abs(samples.qd_rad_s) / limits.velocity_rad_s,
             samples.qd_rad_s,
             limits.velocity_rad_s,
             "rad/s",
             "|q̇| / speed limit",
+            robot.joint_names,
+            where_of,
         ),
-        _ratio(
-            analysis,
+        worst_ratio(
             "joint_torque",
             motor_torque_ratio(robot, contact.tau_Nm, samples.qd_rad_s),
             contact.tau_Nm,
             limits.torque_Nm,
             "N·m",
             "inverse dynamics with the declared contacts and gearbox friction / motor torque limit",
+            robot.joint_names,
+            where_of,
         ),
     ]
     import pinocchio as pin
