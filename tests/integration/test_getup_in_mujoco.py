@@ -59,3 +59,33 @@ def test_from_the_side_the_sequence_rolls_then_reads_the_side_again(
     assert sides[1] == lying_side(sim.base_pose()[1]).value  # type: ignore[union-attr]
     assert sequence.step is Step.GAVE_UP and whats[-1] == "gave_up" and not run.stood
     assert run.torque_peak_ratio <= 1.0
+
+
+def test_a_random_push_topples_a_standing_robot_and_is_an_event() -> None:
+    """`gaitlab episodes --push`'s pushes: held in its standing posture by PD, TULip is toppled by the
+    first push (the fall the get-up then starts from)."""
+    from controllers.pd import pd_torque
+    from runtime.backend import CommandMode, JointCommand
+    from runtime.maths.rotations import tilt_of_quat_wxyz
+    from runtime.safety import FALL_TILT_RAD
+    from runtime.sim.pushes import PUSH_FORCE_N, RandomPushes
+
+    robot = load_robot("tulip")
+    sim = MujocoSim(robot)
+    state = sim.reset(robot.q_standing_rad)
+    pushes = RandomPushes(sim, np.random.default_rng(3))
+    zero = np.zeros(robot.nq)
+    events, max_tilt = [], 0.0
+    for k in range(round((pushes.next_s + 2.0) / sim.period_s)):
+        if (event := pushes.apply(state.time_s)) is not None:
+            events.append(event)
+            tilt_before = tilt_of_quat_wxyz(state.quat_torso_to_world_wxyz)
+        torque = pd_torque(
+            robot.q_standing_rad, zero, state.q_rad, state.qd_rad_s, robot.kp_Nm_per_rad, robot.kd_Nms_per_rad
+        )
+        state = sim.step(JointCommand(k, CommandMode.TORQUE, torque))
+        max_tilt = max(max_tilt, tilt_of_quat_wxyz(state.quat_torso_to_world_wxyz))
+    assert len(events) == 1 and events[0].what == "push"
+    assert PUSH_FORCE_N[0] <= float(events[0].detail.split(" N")[0]) <= PUSH_FORCE_N[1]
+    assert tilt_before < 0.1 and max_tilt > FALL_TILT_RAD
+    assert not sim.data.xfrc_applied.any()  # the push ended
