@@ -1,12 +1,13 @@
 # yaml-language-server: $schema=../../docs/schemas/keyframes.schema.json
-# DRAFT, fails contact_support (docs/getup.md, "Why TULip does not get up yet"): the knees come under
-# the hips within the motors, but no posture of TULip has its chest, hands or knees on the floor with
-# the CoM over its feet, so the move onto the feet ("onto the feet") is a fall that these quasi-static
-# keyframes cannot plan; in MuJoCo the robot ends on its front again.
+# DRAFT, fails its checks (docs/getup.md, "Why TULip does not get up yet"): the knees come under the
+# hips within the motors, but no posture of TULip has its chest, hands or knees on the floor with the
+# CoM over its feet, so the move "onto the feet" is a fall that these quasi-static keyframes cannot
+# plan (joint_torque 1.27 of the hip pitch, contact_support, contact_geometry); the runtime refuses
+# the table for its static hip torque.
 robot: tulip
 motion: keyframes
 name: getup_face_down
-description: Get up from lying face down (draft; fails contact_support while moving onto the feet).
+description: Get up from lying face down (draft; fails joint_torque, contact_support, contact_geometry moving onto the feet).
 starts_from: face_down
 keyframes:
   - name: lying

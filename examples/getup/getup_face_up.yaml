@@ -1,11 +1,12 @@
 # yaml-language-server: $schema=../../docs/schemas/keyframes.schema.json
-# DRAFT, fails its checks (docs/getup.md, "Why TULip does not get up yet"): the sit-up lifts the
-# folded legs instead of the torso in MuJoCo, and from sitting the CoM cannot reach the feet without
-# a dynamic rock that the quasi-static contact model refuses.
+# DRAFT, fails its checks (docs/getup.md, "Why TULip does not get up yet"): the straight-leg sit-up
+# rises in MuJoCo, but from sitting the CoM cannot reach the feet without a dynamic rock, which the
+# quasi-static contact model refuses (contact_support, joint_torque of the hips; the runtime refuses
+# the table for its static hip torque), and which tips the robot back in MuJoCo.
 robot: tulip
 motion: keyframes
 name: getup_face_up
-description: Get up from lying face up (draft; fails contact_support).
+description: Get up from lying face up (draft; fails joint_torque, contact_support, contact_geometry).
 starts_from: face_up
 keyframes:
   - name: lying
