@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import enum
 import math
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -16,6 +17,8 @@ from gaitlab.analysis import GaitAnalysis
 class Status(enum.StrEnum):
     PASS = "pass"
     FAIL = "fail"
+    NOT_APPLICABLE = "not_applicable"
+    """The check does not apply to this kind of motion (its description says why); it does not fail."""
 
 
 @dataclass(frozen=True)
@@ -51,7 +54,7 @@ class GaitReport:
 
     @property
     def passed(self) -> bool:
-        return all(result.status is Status.PASS for result in self.results)
+        return all(result.status is not Status.FAIL for result in self.results)
 
     def to_dict(self) -> dict[str, object]:
         return {
@@ -115,17 +118,40 @@ def ratio_at_most_one(
 ) -> CheckResult:
     """Pass when |values| / limits (samples × joints) stays at most 1; names the worst joint."""
     ratio = np.abs(values) / limits
+    return worst_ratio(
+        name,
+        ratio,
+        values,
+        limits,
+        unit,
+        description,
+        analysis.robot.joint_names,
+        lambda k, d: where(analysis, k, d),
+    )
+
+
+def worst_ratio(
+    name: str,
+    ratio: np.ndarray,
+    values: np.ndarray,
+    limits: np.ndarray,
+    unit: str,
+    description: str,
+    joint_names: tuple[str, ...],
+    where_of: Callable[[int, str], Where],
+) -> CheckResult:
+    """Pass when `ratio` (samples × joints; NaN the worst) stays at most 1; names the worst joint, its
+    value of `values` against `limits` in `unit`, and where (`where_of(sample, detail)`)."""
     ratio = np.where(np.isnan(ratio), np.inf, ratio)
     k, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
-    joint = analysis.robot.joint_names[int(j)]
     worst = float(ratio[k, j])
-    detail = f"{joint}: {values[k, j]:+.3f} {unit} of ±{limits[j]:.3f}"
+    detail = f"{joint_names[int(j)]}: {values[k, j]:+.3f} {unit} of ±{limits[j]:.3f}"
     return CheckResult(
         name,
         Status.PASS if worst <= 1.0 else Status.FAIL,
         worst,
         1.0,
         "ratio",
-        where(analysis, int(k), detail),
+        where_of(int(k), detail),
         description,
     )

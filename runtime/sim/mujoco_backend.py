@@ -57,6 +57,22 @@ class MujocoSim:
         self._sequence = 0
         return self.read()
 
+    @property
+    def torso_body(self) -> int:
+        """MuJoCo id of the base link's body (where a push is applied, `runtime.sim.pushes`)."""
+        return self._base_body
+
+    def place(self, position_m: np.ndarray, quat_wxyz: np.ndarray, q_rad: np.ndarray) -> RobotState:
+        """Put the torso at `position_m` [m] and orientation `quat_wxyz` in the world and the joints at
+        `q_rad`, at rest (a robot dropped onto the floor lying, `runtime.sim.getup_run`)."""
+        base = self._base_qpos
+        self.data.qpos[base : base + 3] = position_m
+        self.data.qpos[base + 3 : base + 7] = quat_wxyz
+        self.data.qpos[self._qpos_index] = q_rad
+        self.data.qvel[:] = 0.0
+        mujoco.mj_forward(self.model, self.data)
+        return self.read()
+
     def read(self) -> RobotState:
         """The current sensor readings; the IMU's turned from its mounting into the torso's axes."""
         sensors = self.data.sensordata
