@@ -264,10 +264,71 @@ class Clik:
         √λ_min(JᵀJ): the symmetric eigenvalue solver takes half the time of the SVD. Rounding in JᵀJ
         costs about ε‖J‖² / (2σ): 1e-12 relative at TULip's σ ≈ 0.03, 1e-9 at the 1e-3 floor of
         `ik_conditioning`, and it floors values below ~1e-7 (far under that floor) at about that size."""
+        return _smallest_singular_values(self._gram(q_rad, stance_is_left))
+
+    def smallest_singular_values_near_minimum(
+        self, q_rad: np.ndarray, stance_is_left: np.ndarray
+    ) -> np.ndarray:
+        """`smallest_singular_values` at the samples that can hold their minimum, +inf at the others:
+        the same minimum at the same (first) sample, for a fraction of the eigenvalue solves.
+
+        λ_min(JᵀJ) is solved exactly on every `SCREEN_STRIDE`-th sample; its least value m bounds the
+        minimum from above. A sample whose JᵀJ − s·I, s = m + `SCREEN_MARGIN`·tr(JᵀJ), has a Cholesky
+        factor has λ_min > s − ‖E‖ > m (the rounding of a successful Cholesky factorisation is
+        ‖E‖ ≤ (n + 1) n ε ‖JᵀJ‖ ≈ 3e-14 tr(JᵀJ), the symmetric eigenvalue solver's error a few ε ‖JᵀJ‖), so
+        it cannot be the least; the rest are solved exactly."""
+        gram = self._gram(q_rad, stance_is_left)
+        if not np.all(np.isfinite(gram)):
+            return _smallest_singular_values(gram)
+        values = np.full(len(gram), np.inf)
+        probe = np.arange(0, len(gram), SCREEN_STRIDE)
+        probed = np.linalg.eigvalsh(gram[probe])[:, 0]
+        least = float(probed.min())
+        if least <= 0.0:
+            return _smallest_singular_values(gram)
+        values[probe] = np.sqrt(probed)
+        rest = np.setdiff1d(np.arange(len(gram)), probe)
+        shift = least + SCREEN_MARGIN * np.trace(gram[rest], axis1=1, axis2=2)
+        rows = rest[~has_cholesky_factor(gram[rest], shift)]
+        values[rows] = _smallest_singular_values(gram[rows])
+        return values
+
+    def _gram(self, q_rad: np.ndarray, stance_is_left: np.ndarray) -> np.ndarray:
+        """(n, 12, 12) JᵀJ of the task Jacobians at joint vectors q (robot order)."""
         jacobian = self.jacobians(q_rad, stance_is_left)
-        gram = np.matmul(jacobian.transpose(0, 2, 1), jacobian)
-        return np.sqrt(np.maximum(np.linalg.eigvalsh(gram)[:, 0], 0.0))
+        return np.matmul(jacobian.transpose(0, 2, 1), jacobian)
 
     def jacobian_singular_values(self, q_rad: np.ndarray, stance_is_left: np.ndarray) -> np.ndarray:
         """(n, 12) singular values of the task Jacobian at joint vectors q (robot order), descending."""
         return np.linalg.svd(self.jacobians(q_rad, stance_is_left), compute_uv=False)
+
+
+SCREEN_STRIDE = 10
+"""Every this many samples `Clik.smallest_singular_values_near_minimum` solves exactly to bound the minimum."""
+SCREEN_MARGIN = 1e-10
+"""Relative to tr(JᵀJ): how far above the bound a sample must provably lie to be left out (rounding
+costs below 1e-13 of it)."""
+
+
+def _smallest_singular_values(gram: np.ndarray) -> np.ndarray:
+    """(n,) √λ_min of Gram matrices (n, k, k)."""
+    return np.sqrt(np.maximum(np.linalg.eigvalsh(gram)[:, 0], 0.0))
+
+
+def has_cholesky_factor(gram: np.ndarray, shift: np.ndarray) -> np.ndarray:
+    """(n,) whether each gram − shift·I (symmetric (n, k, k), shift (n,)) has a Cholesky factor with
+    positive pivots (left-looking, all samples at once): then it is positive definite up to the
+    factorisation's rounding."""
+    size = gram.shape[1]
+    work = gram - shift[:, None, None] * np.eye(size)
+    lower = np.zeros_like(work)
+    ok = np.ones(len(gram), dtype=bool)
+    for k in range(size):
+        row = lower[:, k, :k]
+        pivot = work[:, k, k] - np.einsum("ij,ij->i", row, row)
+        ok &= pivot > 0.0
+        diagonal = np.sqrt(np.where(pivot > 0.0, pivot, 1.0))
+        lower[:, k, k] = diagonal
+        below = work[:, k + 1 :, k] - np.einsum("nij,nj->ni", lower[:, k + 1 :, :k], row)
+        lower[:, k + 1 :, k] = below / diagonal[:, None]
+    return ok

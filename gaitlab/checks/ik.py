@@ -41,7 +41,7 @@ def ik_checks(analysis: GaitAnalysis, required_margin_m: float) -> list[CheckRes
     ]
     decimated = np.arange(0, len(trajectory), max(1, round(trajectory.rate_hz / CONDITIONING_RATE_HZ)))
     smallest = np.full(len(trajectory), np.inf)
-    smallest[decimated] = analyser_for(analysis.gait).clik.smallest_singular_values(
+    smallest[decimated] = analyser_for(analysis.gait).clik.smallest_singular_values_near_minimum(
         analysis.ik.q_rad[decimated], trajectory.stance_is_left[decimated]
     )
     k = int(np.argmin(smallest))

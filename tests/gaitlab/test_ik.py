@@ -8,7 +8,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from gaitlab.ik import Clik, complete_pivoting_order
+from gaitlab.ik import Clik, complete_pivoting_order, has_cholesky_factor
 from gaitlab.phases.load import gait_robot, load_gait
 from gaitlab.phases.trajectory import sample
 from runtime.maths.rotations import matrix_to_rpy
@@ -129,3 +129,43 @@ def test_smallest_singular_values_match_the_svd(walk: tuple) -> None:
     straight[0, [robot.joint_index(robot.leg_joint(side, "knee")) for side in ("left", "right")]] = 0.0
     assert clik.jacobian_singular_values(straight, left[:1])[0, -1] < 1e-6
     assert clik.smallest_singular_values(straight, left[:1])[0] < 1e-6
+
+
+def test_the_screened_smallest_singular_values_keep_the_minimum(walk: tuple) -> None:
+    """The screen leaves out only samples above the minimum: against solving every sample, the same
+    least value at the same sample, bit for bit, and every value it solves is the full solve's; on
+    the walk, on rough postures, and on postures with a straight knee (a near-zero minimum)."""
+    robot, trajectory, clik, solution = walk
+    rng = np.random.default_rng(5)
+    q = solution.q_rad[::10]
+    left = trajectory.stance_is_left[::10]
+    straight = q.copy()
+    knees = [robot.joint_index(robot.leg_joint(side, "knee")) for side in ("left", "right")]
+    straight[len(q) // 3, knees] = 0.0
+    for name, postures in (
+        ("walk", q),
+        ("rough", q + rng.normal(0.0, 0.3, q.shape)),
+        ("straight", straight),
+    ):
+        full = clik.smallest_singular_values(postures, left)
+        screened = clik.smallest_singular_values_near_minimum(postures, left)
+        solved = np.isfinite(screened)
+        assert int(np.argmin(screened)) == int(np.argmin(full)), name
+        assert screened.min() == full.min(), name
+        assert np.array_equal(screened[solved], full[solved]), name
+        assert np.all(full[~solved] > full.min()), name
+    assert np.isfinite(clik.smallest_singular_values_near_minimum(q, left)).sum() < len(q) / 2
+
+
+def test_the_batched_cholesky_test_against_the_eigenvalues() -> None:
+    """`has_cholesky_factor` says positive definite exactly where the least eigenvalue of gram − shift·I is
+    positive (random Gram matrices, shifts around their least eigenvalue, none within 1e-9 of it)."""
+    rng = np.random.default_rng(7)
+    jacobian = rng.standard_normal((2000, 12, 12))
+    gram = np.matmul(jacobian.transpose(0, 2, 1), jacobian)
+    least = np.linalg.eigvalsh(gram)[:, 0]
+    shift = least * rng.uniform(0.5, 1.5, len(gram))
+    clear = np.abs(shift - least) > 1e-9 * np.trace(gram, axis1=1, axis2=2)
+    expected = least - shift > 0
+    assert np.array_equal(has_cholesky_factor(gram, shift)[clear], expected[clear])
+    assert 0.3 < expected.mean() < 0.7
