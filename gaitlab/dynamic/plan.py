@@ -20,6 +20,7 @@ turns them into the ZMP problem of `gaitlab.dynamic.lipm` and its solution back 
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -210,7 +211,18 @@ def swing_polynomial(via_s: np.ndarray, points: np.ndarray) -> np.ndarray:
     """Coefficients (degree + 1, m), lowest first, of the polynomial p(s) on s ∈ [0, 1] with
     p(0) = points[0], p(1) = points[-1], zero first and second derivatives at both ends, and
     p(via_s[i]) = points[1 + i] (degree 5 + number of vias)."""
-    degree = 5 + len(via_s)
+    m = points.shape[1]
+    zeros = np.zeros((2, m))
+    rhs = np.vstack([points[:1], zeros, points[-1:], zeros, points[1:-1]])
+    return np.linalg.solve(_swing_conditions(np.asarray(via_s, dtype=float).tobytes()), rhs)
+
+
+@functools.lru_cache(maxsize=64)
+def _swing_conditions(via_s: bytes) -> np.ndarray:
+    """The conditions' matrix of `swing_polynomial` for the via times `via_s` (float64 bytes): the
+    same for every step of a regular walk, so built once (read-only)."""
+    vias = np.frombuffer(via_s)
+    degree = 5 + len(vias)
     powers = np.arange(degree + 1)
 
     def row(s: float, derivative: int) -> np.ndarray:
@@ -222,11 +234,10 @@ def swing_polynomial(via_s: np.ndarray, points: np.ndarray) -> np.ndarray:
         return np.where(exponent >= 0, factor * s ** np.maximum(exponent, 0), 0.0)
 
     rows = [row(0.0, 0), row(0.0, 1), row(0.0, 2), row(1.0, 0), row(1.0, 1), row(1.0, 2)]
-    rows += [row(float(s), 0) for s in via_s]
-    m = points.shape[1]
-    zeros = np.zeros((2, m))
-    rhs = np.vstack([points[:1], zeros, points[-1:], zeros, points[1:-1]])
-    return np.linalg.solve(np.array(rows), rhs)
+    rows += [row(float(s), 0) for s in vias]
+    matrix = np.array(rows)
+    matrix.flags.writeable = False
+    return matrix
 
 
 def _evaluate(coefficients: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
