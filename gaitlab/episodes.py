@@ -18,10 +18,13 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 from gaitlab.errors import UsageError
 from gaitlab.executor import Executor, LocalExecutor, run_all
+
+if TYPE_CHECKING:
+    from gaitlab.team_episodes import TeamSummary
 
 DEFAULT_GAITS = (
     "step_forward",
@@ -128,6 +131,9 @@ class EpisodeSpec:
     spread of `WRONG_GUESS_STD_M` and `WRONG_GUESS_STD_RAD`; None: at the true start."""
     frame_rate_hz: float = 0.0
     """Frames while the tables play [Hz]; 0: only after every decision (`SimulatedEpisode`)."""
+    mates_xy_yaw: tuple[tuple[float, float, float], ...] = ()
+    """The team-mates' starts in F (x, y [m], yaw [rad]): none for one robot; else a team episode in
+    one scene (`gaitlab.team_episodes`), the robot above being robot 0."""
 
 
 @dataclass(frozen=True)
@@ -168,6 +174,10 @@ class EpisodeSummary:
     """The left camera's true angular speed at every frame taken while a table played [rad/s]."""
     camera_pose_errors: list[tuple[float, float]]
     """At those frames: the measured camera pose in R against the truth, (position [m], angle [rad])."""
+    team: TeamSummary | None = None
+    """A team episode's robots, roles, messages, contacts and falls (the fields above are robot 0's,
+    or summed over the robots: tables, kicks, decisions, frames, wall per part; detections and
+    tracking of all robots)."""
 
     def line(self) -> str:
         x, y, yaw = self.robot_xy_yaw
@@ -176,6 +186,7 @@ class EpisodeSummary:
             f"episode {self.index:2d}: robot ({x:+.2f}, {y:+.2f}, {math.degrees(yaw):+4.0f} deg) ball ({bx:+.2f}, {by:+.2f}): "
             f"{self.outcome:8s} {self.time_s:6.0f} s simulated ({self.wall_s:4.0f} s wall, {self.time_s / self.wall_s:4.1f}x real time), "
             f"{self.tables} tables, {self.kicks} kicks, pose error {self.localization_error_m:.2f} m"
+            + ("" if self.team is None else self.team.line())
         )
 
 
@@ -183,6 +194,10 @@ def run_episode(spec: EpisodeSpec) -> EpisodeSummary:
     """Run one episode (in this process, where MuJoCo renders headless unless MUJOCO_GL says otherwise;
     it must be set before mujoco is first imported) and summarize it."""
     os.environ.setdefault("MUJOCO_GL", "egl")
+    if spec.mates_xy_yaw:
+        from gaitlab.team_episodes import run_team_episode
+
+        return run_team_episode(spec)
     import numpy as np
 
     from runtime.robot.model import load_robot
@@ -269,12 +284,17 @@ def episode_specs(
     record: Path | None,
     pose_error: tuple[float, float, float] | None = None,
     frame_rate_hz: float = 0.0,
+    robots: int = 1,
 ) -> list[EpisodeSpec]:
-    """`count` episodes from `runtime.sim.episode.random_starts(seed)`; the first is recorded if `record`."""
+    """`count` episodes from `runtime.sim.episode.random_starts(seed)`; the first is recorded if `record`.
+    With `robots` > 1 the team-mates start at seeded random places (`mate_starts`), the first robot
+    where it would start alone."""
     from runtime.sim.episode import random_starts
+    from runtime.sim.team_episode import mate_starts
     from runtime.soccer.field import load_field
 
-    starts = random_starts(load_field(field_name), count, seed)
+    field = load_field(field_name)
+    starts = random_starts(field, count, seed)
     return [
         EpisodeSpec(
             index,
@@ -289,6 +309,10 @@ def episode_specs(
             str(record) if record is not None and index == 0 else None,
             pose_error,
             frame_rate_hz,
+            tuple(
+                (mate.x_m, mate.y_m, mate.yaw_rad)
+                for mate in mate_starts(field, robot, ball, robots - 1, seed * 1000 + index)
+            ),
         )
         for index, (robot, ball) in enumerate(starts)
     ]

@@ -26,6 +26,8 @@ if TYPE_CHECKING:
     from gaitlab.episodes import EpisodeSummary
     from gaitlab.executor import Executor
 
+MAX_TEAM = 4
+"""Most robots `--robots` takes (an adult-size team; measured with 2)."""
 DETECTION_RANGES_M = ((0.0, 1.0), (1.0, 2.0), (2.0, 4.0), (4.0, math.inf))
 """Ranges of the ball-detection summary [m]."""
 
@@ -72,6 +74,14 @@ def register(commands: Subcommands) -> None:
         help="frames while the tables play, with their planned motion as odometry between frames "
         "(vision while walking); 0: only after every decision (default: 0)",
     )
+    episodes.add_argument(
+        "--robots",
+        type=int,
+        default=1,
+        metavar="N",
+        help=f"robots of one team in one scene, 1 to {MAX_TEAM}: robot 0 starts where it would alone, the "
+        "others at random; roles by time to the ball, team messages over loopback UDP (default: 1)",
+    )
     episodes.set_defaults(run=run)
 
 
@@ -92,6 +102,7 @@ def run(args: argparse.Namespace) -> int:
         pose_error,
         executor=executor_from(args, "spawn"),
         frame_rate_hz=args.frame_rate,
+        robots=args.robots,
     )
 
 
@@ -109,6 +120,7 @@ def run_episodes(
     field_name: str = "robocup_2012_adult",
     executor: Executor | None = None,
     frame_rate_hz: float = 0.0,
+    robots: int = 1,
 ) -> int:
     """Run the episodes, print each as it ends and the score; write `json_out`. Exit 1 on a fall or an
     own goal."""
@@ -118,13 +130,30 @@ def run_episodes(
         raise UsageError(f"--count must be at least 1, found {count}")
     if not 0 < time_limit_s < math.inf:
         raise UsageError(f"--time-limit must be positive, found {time_limit_s}")
+    if not 1 <= robots <= MAX_TEAM:
+        raise UsageError(f"--robots must be 1 to {MAX_TEAM}, found {robots}")
+    if robots > 1 and (role != "attacker" or pose_error is not None):
+        raise UsageError(
+            "--role and --pose-error are for one robot: a team's robots take their roles themselves"
+        )
     tables = find_tables(tables_folder)
     validate_tables(tables, robot_name)
     specs = episode_specs(
-        count, seed, time_limit_s, role, robot_name, field_name, tables, record, pose_error, frame_rate_hz
+        count,
+        seed,
+        time_limit_s,
+        role,
+        robot_name,
+        field_name,
+        tables,
+        record,
+        pose_error,
+        frame_rate_hz,
+        robots,
     )
+    players = f"team-of-{robots}" if robots > 1 else role
     print(
-        f"{count} {role} episode(s) in MuJoCo, up to {time_limit_s:.0f} s each, {jobs} worker(s); tables from {tables_folder}/",
+        f"{count} {players} episode(s) in MuJoCo, up to {time_limit_s:.0f} s each, {jobs} worker(s); tables from {tables_folder}/",
         flush=True,
     )
     started = time.perf_counter()
@@ -139,16 +168,21 @@ def run_episodes(
 
         document = {"episodes": [asdict(s) for s in summaries], "wall_s": wall}
         write_atomically(json_out, (strict_json.dumps(document, indent=1) + "\n").encode())
-    falls = sum(s.outcome == "fell" for s in summaries)
+    falls = sum(map(_fell, summaries))
     own_goals = sum(s.outcome == "own_goal" for s in summaries)
     return EXIT_CHECK_FAILED if falls or own_goals else EXIT_OK
+
+
+def _fell(summary: EpisodeSummary) -> bool:
+    """Whether the robot (or a robot of the team) fell."""
+    return summary.outcome == "fell" or (summary.team is not None and bool(summary.team.falls))
 
 
 def _print_score(
     summaries: list[EpisodeSummary], count: int, time_limit_s: float, wall_s: float, jobs: int
 ) -> None:
     goals = [s for s in summaries if s.outcome == "goal"]
-    falls = sum(s.outcome == "fell" for s in summaries)
+    falls = sum(map(_fell, summaries))
     own_goals = sum(s.outcome == "own_goal" for s in summaries)
     simulated = sum(s.time_s for s in summaries)
     print(
@@ -168,6 +202,7 @@ def _print_score(
                 f"{refused} partly hidden detection(s) refused"
             )
     _print_tracking(summaries)
+    _print_team(summaries)
     for summary in summaries:
         if summary.record:
             print(f"wrote {summary.record} (open with: rerun {summary.record})")
@@ -191,3 +226,23 @@ def _print_tracking(summaries: list[EpisodeSummary]) -> None:
         ball_cm = 100 * np.percentile(ball, [50, 95])
         line += f", ball {ball_cm[0]:.1f} / {ball_cm[1]:.1f} cm"
     print(line + " (median / 95 %)")
+
+
+def _print_team(summaries: list[EpisodeSummary]) -> None:
+    """Team episodes: median time to goal, role changes, contacts between robots and falls after them."""
+    teams = [s.team for s in summaries if s.team is not None]
+    if not teams:
+        return
+    falls = [fall for team in teams for fall in team.falls]
+    after_contact = sum(contact_s is not None for _, _, contact_s in falls)
+    goals = sorted(s.time_s for s in summaries if s.outcome == "goal")
+    median = (
+        f"{goals[len(goals) // 2] if len(goals) % 2 else sum(goals[len(goals) // 2 - 1 : len(goals) // 2 + 1]) / 2:.0f} s"
+        if goals
+        else "-"
+    )
+    print(
+        f"  team: median time to goal {median}; {sum(len(t.role_changes) for t in teams)} role changes, "
+        f"{sum(len(t.contacts) for t in teams)} contacts between robots, {len(falls)} falls "
+        f"({after_contact} within the contact window)"
+    )

@@ -233,7 +233,7 @@ def place_robot(sim: MujocoSim, pose: RobotPose) -> None:
     """Turn the floating base about the world z axis by `pose.yaw_rad` and shift it by (x, y), from
     wherever `MujocoSim.reset` put it (standing at the origin facing +x); then `mj_forward`. Call
     `sim.read()` afterwards for the sensor readings at the new pose (the IMU sees the new heading)."""
-    address = int(sim.model.joint("floating_base").qposadr[0])
+    address = int(sim.model.joint(sim.prefix + "floating_base").qposadr[0])
     position, quat = sim.data.qpos[address : address + 3], sim.data.qpos[address + 3 : address + 7]
     turn = _yaw_quat_wxyz(pose.yaw_rad)
     rotation = np.zeros(9)

@@ -18,22 +18,34 @@ from runtime.sim.robot_scene import compiled_scene
 
 
 class MujocoSim:
-    """MuJoCo model and data of a robot, with joint vectors in the robot's joint order."""
+    """MuJoCo model and data of a robot, with joint vectors in the robot's joint order.
 
-    def __init__(self, robot: Robot, model: mujoco.MjModel | None = None):
+    A scene with several robots names each robot's elements with its `prefix` (`runtime.sim.team_scene`);
+    its robots then share one `data`."""
+
+    def __init__(
+        self,
+        robot: Robot,
+        model: mujoco.MjModel | None = None,
+        prefix: str = "",
+        data: mujoco.MjData | None = None,
+    ):
         self.robot = robot
         self.model = compiled_scene(robot) if model is None else model
-        self.data = mujoco.MjData(self.model)
+        self.data = mujoco.MjData(self.model) if data is None else data
+        self.prefix = prefix
         self.period_s = float(self.model.opt.timestep)
-        joints = [self.model.joint(name) for name in robot.joint_names]
+        joints = [self.model.joint(prefix + name) for name in robot.joint_names]
         self._qpos_index = np.array([int(j.qposadr[0]) for j in joints])
         self._qvel_index = np.array([int(j.dofadr[0]) for j in joints])
-        self._actuator_index = np.array([self.model.actuator(name).id for name in robot.joint_names])
-        self._base_qpos = int(self.model.joint("floating_base").qposadr[0])
-        self._base_body = self.model.body(robot.base_link).id
+        self._actuator_index = np.array([self.model.actuator(prefix + name).id for name in robot.joint_names])
+        self._base_qpos = int(self.model.joint(prefix + "floating_base").qposadr[0])
+        self._base_body = self.model.body(prefix + robot.base_link).id
+        self._base_dof = int(self.model.joint(prefix + "floating_base").dofadr[0])
+        self._owns_data = data is None
 
         def address(name: str) -> slice:
-            sensor = self.model.sensor(name)
+            sensor = self.model.sensor(prefix + name)
             return slice(int(sensor.adr[0]), int(sensor.adr[0] + sensor.dim[0]))
 
         self._pos = np.array([address(f"{name}_pos").start for name in robot.joint_names])
@@ -44,10 +56,15 @@ class MujocoSim:
         self._sequence = 0
 
     def reset(self, q_rad: np.ndarray, clearance_m: float = 0.001) -> RobotState:
-        """Joints at `q_rad`, at rest, soles `clearance_m` above the floor."""
+        """Joints at `q_rad`, at rest, soles `clearance_m` above the floor (at the origin facing +x;
+        with a shared `data` only this robot is moved)."""
         import pinocchio as pin
 
-        mujoco.mj_resetData(self.model, self.data)
+        if self._owns_data:
+            mujoco.mj_resetData(self.model, self.data)
+        else:  # the other robots of the scene stay where they are
+            self.data.qvel[self._base_dof : self._base_dof + 6] = 0.0
+            self.data.qvel[self._qvel_index] = 0.0
         base = floor_placement_of_base(self.robot, q_rad)
         self.data.qpos[self._base_qpos : self._base_qpos + 3] = base.translation + [0, 0, clearance_m]
         quaternion = pin.Quaternion(base.rotation).coeffs()  # xyzw
@@ -76,13 +93,17 @@ class MujocoSim:
 
     def step(self, command: JointCommand) -> RobotState:
         """Apply `command` for one time step (actuators saturate at the torque limits)."""
+        self.apply(command)
+        mujoco.mj_step(self.model, self.data)
+        return self.read()
+
+    def apply(self, command: JointCommand) -> None:
+        """Set this robot's motor torques for the next step from `command` (damping: −K_D q̇)."""
         if command.mode is CommandMode.DAMPING:
             torque = -self._damping * self.data.qvel[self._qvel_index]
         else:
             torque = command.torque_Nm
         self.data.ctrl[self._actuator_index] = torque
-        mujoco.mj_step(self.model, self.data)
-        return self.read()
 
     def close(self) -> None:
         """Nothing to release in-process."""
@@ -94,7 +115,7 @@ class MujocoSim:
 
     def sole_position_m(self, side: Side) -> np.ndarray:
         """Ground truth: position of a sole frame in the world [m]."""
-        return self.data.site(self.robot.sole_frame(side)).xpos.copy()
+        return self.data.site(self.prefix + self.robot.sole_frame(side)).xpos.copy()
 
     def ground_truth(self) -> tuple[np.ndarray, np.ndarray]:
         """Ground truth for a player's log: base position [m] and the (2, 3) left and right sole positions [m]."""

@@ -90,6 +90,9 @@ class SimulatedEpisode(Episode):
         frame_rate_hz: 0 to see only after every decision, standing; else also this often while the
             tables play (vision while walking, docs/soccer.md), with the table's planned motion
             between frames as odometry (`runtime.soccer.odometry`).
+        sim: the robot in a scene the caller built and placed (a team scene, `runtime.sim.team_episode`:
+            its prefix names this robot's sites and cameras); None builds the one-robot field scene
+            with the robot at `start`.
     """
 
     def __init__(
@@ -108,6 +111,7 @@ class SimulatedEpisode(Episode):
         role: Literal["attacker", "defender"] = "attacker",
         keep_frames: bool = False,
         frame_rate_hz: float = 0.0,
+        sim: MujocoSim | None = None,
     ):
         if frame_rate_hz < 0.0 or not math.isfinite(frame_rate_hz):
             raise ConfigurationError(f"expected a frame rate of 0 (off) or more [Hz], found {frame_rate_hz}")
@@ -137,12 +141,15 @@ class SimulatedEpisode(Episode):
             role,
         )
         self.head_joints = (head_yaw, head_pitch)
-        model = build_field_scene(
-            robot, field_description, ball_m, start, vision.camera, robot.camera_frames[:2]
-        ).compile()
-        self.sim = MujocoSim(robot, model)
-        self.sim.reset(robot.q_standing_rad)
-        place_robot(self.sim, start)
+        if sim is None:
+            model = build_field_scene(
+                robot, field_description, ball_m, start, vision.camera, robot.camera_frames[:2]
+            ).compile()
+            sim = MujocoSim(robot, model)
+            sim.reset(robot.q_standing_rad)
+            place_robot(sim, start)
+        model = sim.model
+        self.sim = sim
         self.state: RobotState = self.sim.read()
         self.player = Player(robot, self.sim)
         self.renderer = mujoco.Renderer(
@@ -151,7 +158,7 @@ class SimulatedEpisode(Episode):
         self.detector = build_detector(vision, field_description.feature_sizes())
         self._ball_qpos = int(model.joint("ball").qposadr[0])
         self._ball_qvel = int(model.joint("ball").dofadr[0])
-        self._soles = [model.site(robot.sole_frame(side)).id for side in SIDES]
+        self._soles = [model.site(sim.prefix + robot.sole_frame(side)).id for side in SIDES]
         self.keep_frames = keep_frames
         self.frames: list[Frame] = []
         self.video: list[tuple[float, np.ndarray]] = []
@@ -179,7 +186,7 @@ class SimulatedEpisode(Episode):
         self._next_frame_s = self.frame_period_s
         self._odometry: TableOdometry | None = None
         self._ramp_rows = round(CONTINUE_RAMP_S / self.sim.period_s)
-        self._camera_site = model.site(self.camera).id
+        self._camera_site = model.site(sim.prefix + self.camera).id
         self._verdict: Outcome | None = None
 
     def close(self) -> None:
@@ -260,7 +267,9 @@ class SimulatedEpisode(Episode):
         origin, yaw = robot_frame_of_soles(
             data.site_xpos[self._soles], data.site_xmat[self._soles].reshape(2, 3, 3)
         )
-        truth = express_in_robot(camera_pose_from_mujoco(self.sim.model, data, self.camera), origin, yaw)
+        truth = express_in_robot(
+            camera_pose_from_mujoco(self.sim.model, data, self.sim.prefix + self.camera), origin, yaw
+        )
         measured = self._camera_pose(state, self.camera)
         relative = measured.rotation_camera_to_world.T @ truth.rotation_camera_to_world
         angle = math.acos(float(np.clip((np.trace(relative) - 1.0) / 2.0, -1.0, 1.0)))
@@ -310,7 +319,7 @@ class SimulatedEpisode(Episode):
 
     def _render(self, camera: str) -> np.ndarray:
         """The current frame of one head camera (8-bit RGB, a copy)."""
-        self.renderer.update_scene(self.sim.data, camera=camera)
+        self.renderer.update_scene(self.sim.data, camera=self.sim.prefix + camera)
         return self.renderer.render().copy()
 
     def observe(self) -> None:

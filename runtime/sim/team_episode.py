@@ -16,6 +16,7 @@ Frames and units as `runtime.sim.episode`.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -25,8 +26,9 @@ from runtime.sim.episode import Outcome
 from runtime.sim.kinematic_episode import KinematicEpisode, KinematicModel
 from runtime.soccer.field import FieldDescription, RobotPose
 from runtime.soccer.strategy import Primitive
-from runtime.soccer.team_message import Role, TeamReceiver, TeamSender
-from runtime.soccer.team_play import TeamPlayParameters, team_roles
+from runtime.soccer.team_link import TeamLink
+from runtime.soccer.team_message import Role
+from runtime.soccer.team_play import TeamPlayParameters
 
 TEAM_TIMEOUT_S = 30.0
 """How long a team-mate's last message counts (one message per decision; a static turn takes 16 s) [s]."""
@@ -71,64 +73,68 @@ class KinematicTeamEpisode:
         for member in self.members:
             member.world_model.team_timeout_s = TEAM_TIMEOUT_S
         self.ball_m = np.asarray(ball_m, dtype=float).copy()
-        self.roles: list[Role | None] = [None] * len(self.members)
-        self.attacker: list[int | None] = [None] * len(self.members)
-        """The attacker as each robot last saw it (its hysteresis)."""
-        self.sequence = [0] * len(self.members)
         self.team_play = TeamPlayParameters.of_primitives(primitives, hysteresis_s)
 
     def run(self, time_limit_s: float = 900.0, max_decisions: int = 4000) -> TeamResult:
         """Decide and act, robot by robot, until a goal, an own goal or the time limit."""
         result = TeamResult("time_out", 0.0, [0] * len(self.members))
-        receivers = [TeamReceiver(port=0, ignore_robot_id=index) for index in range(len(self.members))]
+        links = [
+            TeamLink(index, member.world_model, np.array(member.strategy.parameters.goal_m), self.team_play)
+            for index, member in enumerate(self.members)
+        ]
         try:
-            for index, member in enumerate(self.members):
+            for link in links:
+                link.connect([other.port for other in links if other is not link])
+            for link, member in zip(links, self.members, strict=True):
                 member.start()
-                self._send(index, receivers)
+                link.send(member.time_s)
             for _ in range(max_decisions):
                 index = int(np.argmin([member.time_s for member in self.members]))
-                member = self.members[index]
+                member, link = self.members[index], links[index]
                 if member.time_s >= time_limit_s:
                     break
-                self._take_role(index, receivers[index], result)
+                role = link.take_role(member.time_s)
+                member.strategy.role = "attacker" if role is Role.ATTACKER else "defender"
                 member.ball_m = self.ball_m.copy()
                 ended = member.step()
                 self.ball_m = member.ball_m.copy()
-                self._send(index, receivers)
+                link.send(member.time_s)
                 result.time_s = member.time_s
                 if ended is not None:
                     result.outcome = ended
                     break
         finally:
-            for receiver in receivers:
-                receiver.close()
+            for link in links:
+                link.close()
         result.kicks = [member.kicks_played for member in self.members]
+        result.role_changes = sorted(
+            (time_s, index, role) for index, link in enumerate(links) for time_s, role in link.role_changes
+        )
         result.final_ball_m = self.ball_m.copy()
         return result
 
-    def _take_role(self, index: int, receiver: TeamReceiver, result: TeamResult) -> None:
-        member = self.members[index]
-        member.world_model.poll(receiver, received_s=member.time_s)
-        roles = team_roles(
-            member.world_model,
-            index,
-            np.array(member.strategy.parameters.goal_m),
-            self.attacker[index],
-            self.team_play,
-        )
-        role = roles.get(index, Role.ATTACKER)  # nobody knows the ball: search as an attacker
-        self.attacker[index] = next((robot for robot, r in roles.items() if r is Role.ATTACKER), None)
-        if role is not self.roles[index]:
-            self.roles[index] = role
-            result.role_changes.append((member.time_s, index, role))
-        member.strategy.role = "attacker" if role is Role.ATTACKER else "defender"
 
-    def _send(self, index: int, receivers: Sequence[TeamReceiver]) -> None:
-        """This robot's team message to every team-mate's socket."""
-        member = self.members[index]
-        self.sequence[index] += 1
-        message = member.world_model.team_message(index, self.sequence[index], self.roles[index] or Role.NONE)
-        for other, receiver in enumerate(receivers):
-            if other != index:
-                with TeamSender(port=receiver.port) as sender:
-                    sender.send(message)
+def mate_starts(
+    field_description: FieldDescription,
+    first: RobotPose,
+    ball_m: np.ndarray,
+    count: int,
+    seed: int,
+    margin_m: float = 0.5,
+    apart_m: float = 1.0,
+) -> list[RobotPose]:
+    """`count` seeded team-mate starts anywhere on the field facing anywhere, `margin_m` inside the
+    lines, at least 0.5 m from the ball and `apart_m` from `first` and each other [m]."""
+    rng = np.random.default_rng([seed, 7])
+    half = (
+        np.array([field_description.dimensions.length_m, field_description.dimensions.width_m]) / 2 - margin_m
+    )
+    taken = [np.array([first.x_m, first.y_m])]
+    starts: list[RobotPose] = []
+    while len(starts) < count:
+        xy = rng.uniform(-half, half)
+        yaw = float(rng.uniform(-math.pi, math.pi))
+        if np.linalg.norm(xy - ball_m) >= 0.5 and all(np.linalg.norm(xy - t) >= apart_m for t in taken):
+            taken.append(xy)
+            starts.append(RobotPose(float(xy[0]), float(xy[1]), yaw))
+    return starts

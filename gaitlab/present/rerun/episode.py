@@ -22,6 +22,7 @@ the data keep F's coordinates):
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -55,8 +56,14 @@ FIELD_VIEW = "field from above (x right, y up)"
 CAMERA_VIEW = "head camera"
 
 
-def record_episode(episode: SimulatedEpisode, result: EpisodeResult, out: Path) -> Path:
-    """Write the recording of a finished `episode` (run with `keep_frames=True`) to `out`."""
+def record_episode(
+    episode: SimulatedEpisode,
+    result: EpisodeResult,
+    out: Path,
+    more: Callable[[rr.RecordingStream], None] | None = None,
+) -> Path:
+    """Write the recording of a finished `episode` (run with `keep_frames=True`) to `out`; `more(rec)`
+    logs what else belongs in it (a team's other robots and messages: `record_team_episode`)."""
     first = episode.path[0] if episode.path else (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     properties: dict[str, str | float] = {
         "kind": "soccer episode in MuJoCo (gaitlab episodes --record)",
@@ -80,6 +87,8 @@ def record_episode(episode: SimulatedEpisode, result: EpisodeResult, out: Path) 
         _log_frame(rec, episode, frame)
     _log_steps(rec, episode, result)
     _log_tracking(rec, episode)
+    if more is not None:
+        more(rec)
     close_recording(rec, False)
     return out
 

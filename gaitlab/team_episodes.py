@@ -1,0 +1,160 @@
+"""Team episodes in batches (`gaitlab episodes --robots 2`): robots of one team and a ball in one MuJoCo
+scene (`runtime.sim.simulated_team_episode`), summarized as `gaitlab.episodes.EpisodeSummary` with a
+`TeamSummary`.
+
+Robot 0 starts where the one-robot episode of the same seed and index starts, with the same ball; the
+team-mates start at seeded random places (`EpisodeSpec.mates_xy_yaw`). So `gaitlab episodes --robots 1`
+and `--robots 2` with the same `--seed` compare one robot with the same robot helped by a team-mate.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from gaitlab.episodes import EpisodeSpec, EpisodeSummary
+    from runtime.sim.simulated_team_episode import SimulatedTeamEpisode, TeamEpisodeResult
+
+
+@dataclass(frozen=True)
+class RobotSummary:
+    """One robot of a team episode: start and end in F (x, y [m], yaw [rad]), its outcome ("fell" or
+    the team's), tables, kicks, decisions, the pose error at the end [m], team messages sent and read."""
+
+    start_xy_yaw: tuple[float, float, float]
+    outcome: str
+    tables: int
+    kicks: int
+    decisions: int
+    final_xy_yaw: tuple[float, float, float]
+    localization_error_m: float
+    messages_sent: int
+    messages_received: int
+
+
+@dataclass(frozen=True)
+class TeamSummary:
+    """A team episode: every robot, which robot's table ended it (None: the time), every role change
+    (time [s], robot, "attacker" | "defender"), every contact between two robots (start [s], end [s],
+    robot, robot), every fall (time [s], robot, start of a contact with another robot in the
+    `COLLISION_FALL_WINDOW_S` before it, or None: not after a contact)."""
+
+    robots: list[RobotSummary]
+    ended_by: int | None
+    role_changes: list[tuple[float, int, str]]
+    contacts: list[tuple[float, float, int, int]]
+    falls: list[tuple[float, int, float | None]]
+
+    def line(self) -> str:
+        """The team's part of an episode's line."""
+        kicks = "/".join(str(robot.kicks) for robot in self.robots)
+        falls = "".join(
+            f"; robot {index} fell at {time_s:.0f} s"
+            + (
+                " (no contact before)"
+                if contact_s is None
+                else f" after touching a team-mate at {contact_s:.1f} s"
+            )
+            for time_s, index, contact_s in self.falls
+        )
+        return (
+            f"; team: kicks {kicks} by robot, {len(self.role_changes)} role changes, "
+            f"{len(self.contacts)} contacts between robots" + falls
+        )
+
+
+def run_team_episode(spec: EpisodeSpec) -> EpisodeSummary:
+    """Run one team episode in this process (MUJOCO_GL as `run_episode`) and summarize it."""
+    import numpy as np
+
+    from runtime.robot.model import load_robot
+    from runtime.sim.simulated_team_episode import SimulatedTeamEpisode
+    from runtime.soccer.field import RobotPose, load_field
+    from runtime.soccer.vision import load_vision_config
+    from runtime.table import read_table
+
+    started = time.perf_counter()
+    robot = load_robot(spec.robot_name)
+    tables = {name: read_table(Path(path)) for name, path in spec.tables.items()}  # validated by the caller
+    team = SimulatedTeamEpisode(
+        robot,
+        load_field(spec.field_name),
+        load_vision_config(spec.robot_name),
+        tables,
+        [RobotPose(*spec.robot_xy_yaw), *(RobotPose(*mate) for mate in spec.mates_xy_yaw)],
+        np.array(spec.ball_xy_m),
+        spec.seed,
+        keep_frames=spec.record is not None,
+        frame_rate_hz=spec.frame_rate_hz,
+    )
+    result = team.run(spec.time_limit_s)
+    if spec.record is not None:
+        from gaitlab.present.rerun.team_episode import record_team_episode
+
+        record_team_episode(team, result, Path(spec.record))
+    return _summary(spec, team, result, time.perf_counter() - started)
+
+
+def _summary(
+    spec: EpisodeSpec, team: SimulatedTeamEpisode, result: TeamEpisodeResult, wall_s: float
+) -> EpisodeSummary:
+    from gaitlab.episodes import EpisodeSummary
+
+    members = team.members
+    robots = []
+    for index, (member, own) in enumerate(zip(members, result.robots, strict=True)):
+        truth, _ = member.truth()
+        robots.append(
+            RobotSummary(
+                spec.robot_xy_yaw if index == 0 else spec.mates_xy_yaw[index - 1],
+                own.outcome,
+                own.tables,
+                own.kicks,
+                len(own.steps),
+                (truth.x_m, truth.y_m, truth.yaw_rad),
+                own.steps[-1].position_error_m if own.steps else math.nan,
+                len(member.link.sent),
+                member.link.received,
+            )
+        )
+    wall_parts: dict[str, float] = {}
+    for member in members:
+        for part, seconds in member.wall_s.items():
+            wall_parts[part] = wall_parts.get(part, 0.0) + seconds
+    ball = result.final_ball_m
+    return EpisodeSummary(
+        spec.index,
+        spec.robot_xy_yaw,
+        spec.ball_xy_m,
+        result.outcome,
+        result.time_s,
+        wall_s,
+        sum(robot.tables for robot in robots),
+        sum(robot.kicks for robot in robots),
+        sum(robot.decisions for robot in robots),
+        robots[0].final_xy_yaw,
+        (float(ball[0]), float(ball[1])),
+        robots[0].localization_error_m,
+        spec.record,
+        [detection for member in members for detection in member.ball_detections],
+        [
+            (step.ended_s, step.decision.table or "", step.position_error_m, step.heading_error_rad)
+            for step in result.robots[0].steps
+        ],
+        wall_parts,
+        sum(member.frames_seen for member in members),
+        [row for member in members for row in member.tracking],
+        [rate for member in members for rate in member.camera_rates_rad_s],
+        [error for member in members for error in member.camera_pose_errors],
+        TeamSummary(
+            robots,
+            result.ended_by,
+            [(time_s, index, role.name.lower()) for time_s, index, role in result.role_changes],
+            list(result.contacts),
+            list(result.falls),
+        ),
+    )

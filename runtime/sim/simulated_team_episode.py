@@ -1,0 +1,284 @@
+"""A team of robots and one ball in one MuJoCo physics: each robot with its own player and supervisor,
+cameras, vision, localization and strategy, sharing poses and the ball through team messages over
+real UDP sockets on loopback.
+
+The scene is `runtime.sim.team_scene` (the robot attached once per robot, robots colliding with each
+other). Every robot is a `TeamMember`: the one-robot `SimulatedEpisode` on its robot of the shared
+scene, plus its `TeamLink`. Before every decision it reads its socket and takes the role
+`runtime.soccer.team_play` gives it (the robot soonest behind the ball attacks, the others defend on the
+line own goal → ball); it sends its message after every decision and every `MESSAGE_PERIOD_S` while a
+table plays (a robot on the field sends several a second).
+
+The robots are stepped together (`runtime.sim.lockstep`): each robot's loop runs in its own thread;
+every control period every robot still playing sets its torques from its own sensor readings, then the
+physics steps once. A robot decides when its own table ends, whatever the others do: its decision
+holds the physics for no simulated time, as in the one-robot episode, and the others go on with their
+tables afterwards. So a 4.6 s kick of one robot and the 1 s head motions of the other interleave at
+the 1 ms period, and neither waits for the other's table to end.
+
+The episode ends when a robot's referee sees a goal or an own goal (at the end of that robot's table),
+or when the time is up (at the first decision of any robot after the limit). A robot that falls lies damped where it fell (there is no get-up here) and the
+others play on without it; its messages stop, so after the team timeout the others no longer count on
+it. Every contact between two robots is logged; a fall within `COLLISION_FALL_WINDOW_S` of one is
+reported with it (`TeamEpisodeResult.falls`).
+
+Frames and units as `runtime.sim.episode`.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from runtime.backend import RobotState
+from runtime.robot.model import Robot
+from runtime.sim.episode import EpisodeResult, Outcome
+from runtime.sim.lockstep import Lockstep
+from runtime.sim.simulated_episode import SimulatedEpisode
+from runtime.sim.team_scene import build_team_scene, place_team, robot_prefix, team_sims
+from runtime.soccer.field import FieldDescription, RobotPose
+from runtime.soccer.strategy import Primitive
+from runtime.soccer.team_link import TeamLink
+from runtime.soccer.team_message import Role
+from runtime.soccer.team_play import TeamPlayParameters
+from runtime.soccer.vision import VisionConfig
+from runtime.table import JointTable
+
+MESSAGE_PERIOD_S = 0.5
+"""A robot sends its team message this often while a table plays, and after every decision [s]."""
+CONTACT_EVERY = 10
+"""Contacts between robots are looked for every this many physics steps."""
+COLLISION_FALL_WINDOW_S = 3.0
+"""A fall this soon after a contact with another robot is reported with that contact [s]."""
+HYSTERESIS_S = 10.0
+"""The attacker keeps its role unless a team-mate is faster by this much [s] (as the kinematic team)."""
+
+
+class TeamMember(SimulatedEpisode):
+    """One robot of the team: a `SimulatedEpisode` on its robot of the shared scene, with its
+    `TeamLink` (set `link` before the first decision)."""
+
+    link: TeamLink
+
+    def __init__(self, *args: Any, **kwargs: Any):
+        super().__init__(*args, **kwargs)
+        self._next_message_s = 0.0
+
+    def step(self) -> Outcome | None:
+        """Take the role the team messages give, decide and act (`Episode.step`), tell the team."""
+        role = self.link.take_role(self.time_s)
+        self.strategy.role = "attacker" if role is Role.ATTACKER else "defender"
+        ended = super().step()
+        self.tell_team()
+        return ended
+
+    def tell_team(self) -> None:
+        """Send the team message now."""
+        self.link.send(self.time_s)
+        self._next_message_s = self.time_s + MESSAGE_PERIOD_S
+
+    def _watch(self, k: int, state: RobotState) -> None:
+        super()._watch(k, state)
+        if state.time_s >= self._next_message_s:
+            self.tell_team()
+
+
+@dataclass
+class TeamEpisodeResult:
+    """A team episode: outcome, simulated time [s], which robot's table ended it, every robot's own
+    result, role changes (time [s], robot, role), contacts between robots (start [s], end [s], robot,
+    robot), falls (time [s], robot, start of a contact with another robot within
+    `COLLISION_FALL_WINDOW_S` before, or None)."""
+
+    outcome: Outcome
+    time_s: float
+    ended_by: int | None
+    robots: list[EpisodeResult]
+    role_changes: list[tuple[float, int, Role]] = field(default_factory=list)
+    contacts: list[tuple[float, float, int, int]] = field(default_factory=list)
+    falls: list[tuple[float, int, float | None]] = field(default_factory=list)
+    final_ball_m: np.ndarray = field(default_factory=lambda: np.zeros(2))
+
+    @property
+    def scored(self) -> bool:
+        return self.outcome == "goal"
+
+
+class SimulatedTeamEpisode:
+    """Robots `0 … n−1` of one team at `starts` (poses in F) and a ball at `ball_m`, in MuJoCo; see the
+    module docstring. `tables`, `keep_frames` (robot 0 only: its recording) and `frame_rate_hz` as
+    `SimulatedEpisode`; every robot's localization starts at its true start."""
+
+    def __init__(
+        self,
+        robot: Robot,
+        field_description: FieldDescription,
+        vision: VisionConfig,
+        tables: Mapping[str, JointTable],
+        starts: Sequence[RobotPose],
+        ball_m: np.ndarray,
+        seed: int,
+        keep_frames: bool = False,
+        frame_rate_hz: float = 0.0,
+        hysteresis_s: float = HYSTERESIS_S,
+    ):
+        self.robot = robot
+        self.starts = list(starts)
+        model = build_team_scene(
+            robot, field_description, ball_m, len(self.starts), vision.camera, robot.camera_frames[:2]
+        ).compile()
+        sims = team_sims(robot, model, len(self.starts))
+        place_team(sims, self.starts)
+        self.model, self.data = model, sims[0].data
+        self.lockstep = Lockstep(sims, after_step=self._log_contacts)
+        self._member_arguments = (robot, field_description, vision, tables, ball_m, seed)
+        self._keep_frames, self._frame_rate_hz = keep_frames, frame_rate_hz
+        self.members: list[TeamMember] = []
+        self.links: list[TeamLink] = []
+        self.team_play = TeamPlayParameters.of_primitives(
+            [Primitive.from_metadata(name, table.metadata) for name, table in tables.items()], hysteresis_s
+        )
+        self._geom_robot = np.full(model.ngeom, -1)
+        for index in range(len(self.starts)):
+            prefix = robot_prefix(index)
+            for geom in range(model.ngeom):
+                if model.body(int(model.geom_bodyid[geom])).name.startswith(prefix):
+                    self._geom_robot[geom] = index
+        self._steps = 0
+        self._touching: dict[tuple[int, int], float] = {}
+        self.contacts: list[tuple[float, float, int, int]] = []
+        self._outcome: Outcome = "time_out"
+        self._ended_by: int | None = None
+
+    @property
+    def time_s(self) -> float:
+        return float(self.data.time)
+
+    def _build_member(self, index: int) -> None:
+        """Robot `index`'s episode and team link, in its own thread (its renderer lives there)."""
+        robot, field_description, vision, tables, ball_m, seed = self._member_arguments
+        member = TeamMember(
+            robot,
+            field_description,
+            vision,
+            tables,
+            self.starts[index],
+            ball_m,
+            np.random.default_rng([seed, index]),
+            keep_frames=self._keep_frames and index == 0,
+            frame_rate_hz=self._frame_rate_hz,
+            sim=self.lockstep.backend(index),
+        )
+        member.link = TeamLink(
+            index, member.world_model, np.array(member.strategy.parameters.goal_m), self.team_play
+        )
+        self.members.append(member)
+        self.links.append(member.link)
+
+    def _play(self, index: int, time_limit_s: float, max_decisions: int) -> None:
+        """Robot `index`'s loop, in its thread; its renderer is closed there too."""
+        member = self.members[index]
+        try:
+            member.link.connect([link.port for link in self.links if link is not member.link])
+            member.start()
+            member.tell_team()
+            for _ in range(max_decisions):
+                if member.time_s >= time_limit_s:
+                    self.lockstep.stop()  # time is up for the whole team
+                    return
+                ended = member.step()
+                if ended == "fell":
+                    return  # it lies damped; the others play on
+                if ended is not None:
+                    self._outcome, self._ended_by = ended, index
+                    self.lockstep.stop()
+                    return
+        finally:
+            member.close()
+
+    def run(self, time_limit_s: float = 900.0, max_decisions: int = 1000) -> TeamEpisodeResult:
+        """Play until a goal, an own goal, the time limit, or every robot fell (module docstring)."""
+        count = len(self.starts)
+        try:
+            outcomes = self.lockstep.run(
+                [functools.partial(self._play, i, time_limit_s, max_decisions) for i in range(count)],
+                [functools.partial(self._build_member, i) for i in range(count)],
+            )
+        finally:
+            for link in self.links:
+                link.close()
+        errors = [outcome.error for outcome in outcomes if outcome.error is not None]
+        if errors:
+            raise errors[0]
+        return self._result()
+
+    def _result(self) -> TeamEpisodeResult:
+        outcome = self._outcome
+        fell_at = {
+            index: member.player.supervisor.events[0].time_s
+            for index, member in enumerate(self.members)
+            if member.player.supervisor.events
+        }
+        if outcome == "time_out" and len(fell_at) == len(self.members):
+            outcome = "fell"
+        for started_s, ended_s, a, b in sorted(self._touching_now()):
+            self.contacts.append((started_s, ended_s, a, b))
+        self.contacts.sort()
+        falls = []
+        for index, time_s in sorted(fell_at.items(), key=lambda item: item[1]):
+            near = [
+                started_s
+                for started_s, ended_s, a, b in self.contacts
+                if index in (a, b) and ended_s >= time_s - COLLISION_FALL_WINDOW_S and started_s <= time_s
+            ]
+            falls.append((time_s, index, min(near) if near else None))
+        ball = self.members[0].ball_xy_m() if self.members else np.zeros(2)
+        return TeamEpisodeResult(
+            outcome,
+            self.time_s,
+            self._ended_by,
+            [
+                member.result("fell" if index in fell_at else outcome)
+                for index, member in enumerate(self.members)
+            ],
+            sorted(
+                (time_s, index, role)
+                for index, link in enumerate(self.links)
+                for time_s, role in link.role_changes
+            ),
+            list(self.contacts),
+            falls,
+            ball,
+        )
+
+    # -- contacts -------------------------------------------------------------------------------
+
+    def _log_contacts(self) -> None:
+        """After a physics step: which robots touch (every `CONTACT_EVERY` steps)."""
+        self._steps += 1
+        if self._steps % CONTACT_EVERY:
+            return
+        data, now = self.data, float(self.data.time)
+        count = int(data.ncon)
+        pairs: set[tuple[int, int]] = set()
+        if count:
+            first = self._geom_robot[data.contact.geom1[:count]]
+            second = self._geom_robot[data.contact.geom2[:count]]
+            between = (first >= 0) & (second >= 0) & (first != second)
+            pairs = {
+                (int(min(a, b)), int(max(a, b))) for a, b in zip(first[between], second[between], strict=True)
+            }
+        for pair in pairs - set(self._touching):
+            self._touching[pair] = now
+        for pair in set(self._touching) - pairs:
+            self.contacts.append((self._touching.pop(pair), now, *pair))
+
+    def _touching_now(self) -> list[tuple[float, float, int, int]]:
+        """Contacts still going on at the end, ended now."""
+        touching = [(started_s, self.time_s, *pair) for pair, started_s in self._touching.items()]
+        self._touching.clear()
+        return touching

@@ -1,0 +1,86 @@
+"""One robot's end of its team: its UDP socket, the messages it sends, and the role it takes from the
+messages it hears (`runtime.soccer.team_play`).
+
+A `TeamLink` owns a `TeamReceiver` (loopback, a free port by default) and one `TeamSender` per
+team-mate (`connect`). `send` puts the robot's estimates (pose, ball) and its role in a team message
+to every team-mate; `take_role` reads every message waiting into the world model and runs
+`team_roles` on it: the robot soonest behind the ball attacks, the others defend, with the
+attacker's hysteresis as this robot last saw it. Every role change is kept (`role_changes`).
+
+Frames and units: field frame F; times [s] on the robot's clock.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from runtime.soccer.team_message import LOOPBACK, Role, TeamMessage, TeamReceiver, TeamSender
+from runtime.soccer.team_play import TeamPlayParameters, team_roles
+from runtime.soccer.world_model import WorldModel
+
+
+class TeamLink:
+    """Robot `robot_id`'s messages and role; see the module docstring. `goal_m` is the opponent's goal
+    (x, y) in F [m]."""
+
+    def __init__(
+        self,
+        robot_id: int,
+        world_model: WorldModel,
+        goal_m: np.ndarray,
+        parameters: TeamPlayParameters,
+        port: int = 0,
+        host: str = LOOPBACK,
+    ):
+        self.robot_id = robot_id
+        self.world_model = world_model
+        self.goal_m = np.asarray(goal_m, dtype=float)
+        self.parameters = parameters
+        self.receiver = TeamReceiver(port=port, host=host, ignore_robot_id=robot_id)
+        self.senders: list[TeamSender] = []
+        self.sequence = 0
+        self.role: Role | None = None
+        self.attacker: int | None = None
+        """The attacker as this robot last saw it (its hysteresis)."""
+        self.role_changes: list[tuple[float, Role]] = []
+        """(time [s], new role) at every change."""
+        self.sent: list[tuple[float, TeamMessage]] = []
+        """(time sent [s], message) of every message sent."""
+        self.received = 0
+        """Messages read from the socket."""
+
+    @property
+    def port(self) -> int:
+        """The UDP port this robot listens on."""
+        return self.receiver.port
+
+    def connect(self, ports: Sequence[int], host: str = LOOPBACK) -> None:
+        """Send to the team-mates listening on `ports` (at `host`)."""
+        self.senders = [TeamSender(port=port, host=host) for port in ports]
+
+    def send(self, now_s: float) -> None:
+        """This robot's team message (its current estimates and role) to every team-mate."""
+        self.sequence += 1
+        message = self.world_model.team_message(self.robot_id, self.sequence, self.role or Role.NONE)
+        for sender in self.senders:
+            sender.send(message)
+        self.sent.append((now_s, message))
+
+    def take_role(self, now_s: float) -> Role:
+        """Read the messages waiting, then this robot's role from `team_roles` (attacker while nobody
+        knows where the ball is: it searches)."""
+        self.received += self.world_model.poll(self.receiver, received_s=now_s)
+        roles = team_roles(self.world_model, self.robot_id, self.goal_m, self.attacker, self.parameters)
+        role = roles.get(self.robot_id, Role.ATTACKER)
+        self.attacker = next((robot for robot, r in roles.items() if r is Role.ATTACKER), None)
+        if role is not self.role:
+            self.role = role
+            self.role_changes.append((now_s, role))
+        return role
+
+    def close(self) -> None:
+        self.receiver.close()
+        for sender in self.senders:
+            sender.close()
