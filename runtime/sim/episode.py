@@ -255,7 +255,7 @@ class Episode:
     def step(self) -> Outcome | None:
         """One decision: decide, act, observe; the outcome if it ended the episode."""
         started_s, started = self.time_s, time.perf_counter()
-        decision = self.strategy.decide(self.snapshot())
+        decision = self.decide()
         self._timed("strategy", started)
         started = time.perf_counter()
         if decision.table is None:
@@ -275,6 +275,10 @@ class Episode:
             self._timed("observe", started)
         self._record(started_s, decision)
         return ended
+
+    def decide(self) -> Decision:
+        """The strategy's next decision on the world model (a team-mate may amend it)."""
+        return self.strategy.decide(self.snapshot())
 
     def result(self, outcome: Outcome) -> EpisodeResult:
         """The episode so far, ended with `outcome`."""

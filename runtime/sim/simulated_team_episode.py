@@ -7,7 +7,8 @@ other). Every robot is a `TeamMember`: the one-robot `SimulatedEpisode` on its r
 scene, plus its `TeamLink`. Before every decision it reads its socket and takes the role
 `runtime.soccer.team_play` gives it (the robot soonest behind the ball attacks, the others defend on the
 line own goal → ball); it sends its message after every decision and every `MESSAGE_PERIOD_S` while a
-table plays (a robot on the field sends several a second).
+table plays (a robot on the field sends several a second). A table that would walk it into a team-mate
+is replaced by a step away or a moment's wait (`runtime.soccer.team_play.give_way`).
 
 The robots are stepped together (`runtime.sim.lockstep`): each robot's loop runs in its own thread;
 every control period every robot still playing sets its torques from its own sensor readings, then the
@@ -41,10 +42,10 @@ from runtime.sim.lockstep import Lockstep
 from runtime.sim.simulated_episode import SimulatedEpisode
 from runtime.sim.team_scene import build_team_scene, place_team, robot_prefix, team_sims
 from runtime.soccer.field import FieldDescription, RobotPose
-from runtime.soccer.strategy import Primitive
+from runtime.soccer.strategy import Decision, Primitive
 from runtime.soccer.team_link import TeamLink
 from runtime.soccer.team_message import Role
-from runtime.soccer.team_play import TeamPlayParameters
+from runtime.soccer.team_play import TeamPlayParameters, give_way
 from runtime.soccer.vision import VisionConfig
 from runtime.table import JointTable
 
@@ -75,6 +76,20 @@ class TeamMember(SimulatedEpisode):
         ended = super().step()
         self.tell_team()
         return ended
+
+    def decide(self) -> Decision:
+        """The strategy's decision, unless its table walks into a team-mate (`give_way`)."""
+        decision = super().decide()
+        pose = self.world_model.robot_pose
+        return give_way(
+            decision,
+            pose,
+            self.link.robot_id,
+            self.link.role or Role.ATTACKER,
+            list(self.primitives.values()),
+            self.link.mates(),
+            functools.partial(self.strategy.stays_in_play, pose),
+        )
 
     def tell_team(self) -> None:
         """Send the team message now."""

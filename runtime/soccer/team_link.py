@@ -17,7 +17,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from runtime.soccer.team_message import LOOPBACK, Role, TeamMessage, TeamReceiver, TeamSender
-from runtime.soccer.team_play import TeamPlayParameters, team_roles
+from runtime.soccer.team_play import Mate, TeamPlayParameters, team_roles
 from runtime.soccer.world_model import WorldModel
 
 
@@ -79,6 +79,16 @@ class TeamLink:
             self.role = role
             self.role_changes.append((now_s, role))
         return role
+
+    def mates(self) -> list[Mate]:
+        """Every team-mate heard from, where its last message put it, however old (for giving way: a
+        mate that fell lies where it last was)."""
+        return [
+            Mate(
+                mate.message.robot_id, np.array([mate.message.x_m, mate.message.y_m]), Role(mate.message.role)
+            )
+            for _, mate in sorted(self.world_model.team.items())
+        ]
 
     def close(self) -> None:
         self.receiver.close()

@@ -1,5 +1,5 @@
-"""Team play: which robot of the team goes to the ball and which covers (the kinematic team episode
-plays it; no MuJoCo episode plays two robots yet).
+"""Team play: which robot of the team goes to the ball and which covers, and how they keep out of each
+other's way (played by the kinematic team episode and the MuJoCo team episode).
 
 Every robot decides alone, from its own estimates and its team-mates' latest messages
 (`runtime.soccer.team_message`): all of them run `assign_roles` on the same data (the poses and the
@@ -11,13 +11,22 @@ to face the goal: |turn| / turn speed + distance / walk speed + |turn| / turn sp
 its role unless another robot is faster by `hysteresis_s`, so that two robots at about the same time
 do not swap roles at every message; equal times go to the lower robot id.
 
+Giving way (`give_way`): the strategy knows nothing of team-mates, so a table it picks may walk the
+robot into one (in MuJoCo two robots that meet trip each other up). A table whose straight way from
+the robot's pose to where it ends passes within `clearance_m` of a team-mate (where the mate last said
+it was, however old the message: a silent mate may lie where it fell), coming closer, is not played:
+the robot that yields (the defender to the attacker; between equal roles the higher robot id) steps
+away from the mate instead (the table that leaves it farthest from it), and also steps away whenever
+a mate with the right of way comes within `YIELD_DISTANCE_M`; the other waits a moment with its head
+where the strategy pointed it (the one that yields clears the way).
+
 Frames and units: field frame F (`runtime.soccer.field`); lengths [m], angles [rad], times [s].
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,7 +34,7 @@ import numpy as np
 from runtime.errors import ConfigurationError
 from runtime.maths.angles import wrap_angle
 from runtime.soccer.field import RobotPose
-from runtime.soccer.strategy import Primitive
+from runtime.soccer.strategy import Decision, Primitive, compose
 from runtime.soccer.team_message import Role
 from runtime.soccer.world_model import WorldModel
 
@@ -119,3 +128,110 @@ def team_roles(
         message = mate.message
         poses[message.robot_id] = RobotPose(message.x_m, message.y_m, message.yaw_rad)
     return assign_roles(poses, ball.position_m, goal_m, attacker, parameters)
+
+
+GIVE_WAY_CLEARANCE_M = 0.8
+"""Closest a table may bring R to a team-mate's R [m]: two TULips facing each other touch feet at
+0.2 m; the margin covers the estimates' errors and the mate's own step meanwhile."""
+YIELD_DISTANCE_M = 1.2
+"""A robot that yields steps away from a team-mate of priority that comes this close [m]."""
+
+
+@dataclass(frozen=True)
+class Mate:
+    """A team-mate as its last message put it: robot id, (x, y) in F [m], role."""
+
+    robot_id: int
+    xy_m: np.ndarray
+    role: Role
+
+    def has_way_over(self, robot_id: int, role: Role) -> bool:
+        """Whether this mate has the right of way over robot `robot_id` playing `role`: the attacker
+        over the others, else the lower robot id."""
+        attacks, mine = self.role is Role.ATTACKER, role is Role.ATTACKER
+        return (attacks and not mine) or (attacks == mine and self.robot_id < robot_id)
+
+
+def closest_approach_m(pose: RobotPose, primitive: Primitive, mate_xy_m: np.ndarray) -> tuple[float, float]:
+    """(distance now, closest distance along the table's straight way from `pose` to where it ends)
+    between R and a team-mate at `mate_xy_m` in F [m]."""
+    start = np.array([pose.x_m, pose.y_m])
+    end_pose = compose(pose, primitive.dx_m, primitive.dy_m, primitive.dyaw_rad)
+    way = np.array([end_pose.x_m, end_pose.y_m]) - start
+    mate = np.asarray(mate_xy_m, dtype=float)[:2]
+    length2 = float(way @ way)
+    along = 0.0 if length2 == 0.0 else float(np.clip((mate - start) @ way / length2, 0.0, 1.0))
+    return float(np.hypot(*(mate - start))), float(np.hypot(*(start + along * way - mate)))
+
+
+def in_the_way(pose: RobotPose, primitive: Primitive, mates: Sequence[Mate], clearance_m: float) -> bool:
+    """Whether `primitive` from `pose` brings R within `clearance_m` of a team-mate, closer than now."""
+    for mate in mates:
+        now, closest = closest_approach_m(pose, primitive, mate.xy_m)
+        if closest < clearance_m and closest < now - 1e-6:
+            return True
+    return False
+
+
+def give_way(
+    decision: Decision,
+    pose: RobotPose,
+    robot_id: int,
+    role: Role,
+    primitives: Sequence[Primitive],
+    mates: Sequence[Mate],
+    allowed: Callable[[Primitive], bool] = lambda _: True,
+    clearance_m: float = GIVE_WAY_CLEARANCE_M,
+) -> Decision:
+    """`decision` of robot `robot_id` at `pose` (module docstring), or instead: a step away from the
+    team-mates (the `allowed` table, clear of them, that leaves it farthest from the nearest) when a
+    mate with the right of way is within `YIELD_DISTANCE_M` or the table walks into a mate and this
+    robot yields to someone; a moment's wait when its table walks into a mate and no step away is
+    clear (or it yields to nobody: the others clear the way)."""
+    if not mates:
+        return decision
+    nearest = min(float(np.hypot(m.xy_m[0] - pose.x_m, m.xy_m[1] - pose.y_m)) for m in mates)
+    yields = any(mate.has_way_over(robot_id, role) for mate in mates)
+    pressed = any(
+        mate.has_way_over(robot_id, role)
+        and np.hypot(mate.xy_m[0] - pose.x_m, mate.xy_m[1] - pose.y_m) < YIELD_DISTANCE_M
+        for mate in mates
+    )
+    blocked = decision.table is not None and in_the_way(
+        pose, next(p for p in primitives if p.name == decision.table), mates, clearance_m
+    )
+    if not blocked and not pressed:
+        return decision
+
+    def nearest_after(primitive: Primitive) -> float:
+        end = compose(pose, primitive.dx_m, primitive.dy_m, primitive.dyaw_rad)
+        return min(float(np.hypot(end.x_m - m.xy_m[0], end.y_m - m.xy_m[1])) for m in mates)
+
+    if yields:
+        away = [
+            p
+            for p in primitives
+            if p.kick_foot is None
+            and p.translation_m > 0.0
+            and allowed(p)
+            and not in_the_way(pose, p, mates, clearance_m)
+            and nearest_after(p) > nearest
+        ]
+        if away:
+            best = max(away, key=nearest_after)
+            return Decision(
+                best.name,
+                decision.state,
+                f"give way to a team-mate {nearest:.1f} m away",
+                decision.head_yaw_rad,
+                decision.head_pitch_rad,
+            )
+    if not blocked:
+        return decision
+    return Decision(
+        None,
+        decision.state,
+        f"wait: a team-mate {nearest:.1f} m away is in the way",
+        decision.head_yaw_rad,
+        decision.head_pitch_rad,
+    )

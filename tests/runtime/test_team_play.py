@@ -1,5 +1,6 @@
-"""Team roles (runtime/soccer/team_play.py): the time-to-ball estimate against closed forms, and the
-role choice against a brute-force minimum with its hysteresis."""
+"""Team roles (runtime/soccer/team_play.py): the time-to-ball estimate against closed forms, the
+role choice against a brute-force minimum with its hysteresis, and giving way (the closest approach
+against a dense sampling of the way)."""
 
 from __future__ import annotations
 
@@ -12,7 +13,16 @@ import pytest
 from runtime.soccer.field import RobotPose, load_field
 from runtime.soccer.localization import ParticleFilter
 from runtime.soccer.team_message import Role, TeamReceiver, TeamSender
-from runtime.soccer.team_play import TeamPlayParameters, assign_roles, team_roles, time_to_ball_s
+from runtime.soccer.strategy import Decision, Primitive, State, compose
+from runtime.soccer.team_play import (
+    Mate,
+    TeamPlayParameters,
+    assign_roles,
+    closest_approach_m,
+    give_way,
+    team_roles,
+    time_to_ball_s,
+)
 from runtime.soccer.world_model import WorldModel
 
 GOAL = np.array([4.8, 0.0])
@@ -99,3 +109,61 @@ def test_two_robots_agree_on_their_roles_over_udp() -> None:
     assert roles[1] == roles[2] == {1: Role.ATTACKER, 2: Role.DEFENDER}, roles
     ball = np.array([-1.0, 0.5])
     assert time_to_ball_s(poses[1], ball, GOAL, P) < time_to_ball_s(poses[2], ball, GOAL, P)
+
+
+WALKS = [
+    Primitive("walk_forward", 1.0, 0.0, 0.0, 3.65),
+    Primitive("step_forward", 0.1, 0.0, 0.0, 1.0),
+    Primitive("step_backward", -0.06, 0.0, 0.0, 1.0),
+    Primitive("side_step_left", 0.0, 0.2, 0.0, 2.0),
+    Primitive("side_step_right", 0.0, -0.2, 0.0, 2.0),
+    Primitive("turn_left", 0.0, 0.0, math.pi / 2, 3.0),
+    Primitive("kick_right", 0.05, 0.0, 0.0, 4.6, "right"),
+]
+BY_NAME = {p.name: p for p in WALKS}
+
+
+def test_closest_approach_against_a_dense_sampling() -> None:
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        pose = RobotPose(*rng.uniform(-3, 3, 2), rng.uniform(-math.pi, math.pi))
+        walk = Primitive("w", *rng.uniform(-1, 1, 2), rng.uniform(-1, 1), 2.0)
+        mate = rng.uniform(-3, 3, 2)
+        end = compose(pose, walk.dx_m, walk.dy_m, walk.dyaw_rad)
+        shares = np.linspace(0.0, 1.0, 20001)[:, None]
+        way = np.array([pose.x_m, pose.y_m]) + shares * (np.array([end.x_m, end.y_m]) - [pose.x_m, pose.y_m])
+        now, closest = closest_approach_m(pose, walk, mate)
+        assert now == pytest.approx(math.hypot(mate[0] - pose.x_m, mate[1] - pose.y_m), abs=1e-12)
+        assert closest == pytest.approx(float(np.min(np.hypot(*(way - mate).T))), abs=1e-4)
+
+
+def test_who_gives_way_to_whom() -> None:
+    pose = RobotPose(0.0, 0.0, 0.0)
+    walk = Decision("walk_forward", State.APPROACH, "approach", 0.1, 0.4)
+    ahead_defender = [Mate(1, np.array([0.9, 0.1]), Role.DEFENDER)]
+    ahead_attacker = [Mate(1, np.array([0.9, 0.1]), Role.ATTACKER)]
+    far = [Mate(1, np.array([3.0, 2.0]), Role.ATTACKER)]
+    # nobody near, or the table moves away from the mate: unchanged
+    assert give_way(walk, pose, 0, Role.ATTACKER, WALKS, far) is walk
+    assert give_way(walk, pose, 0, Role.ATTACKER, WALKS, []) is walk
+    behind = [Mate(1, np.array([-0.5, 0.0]), Role.DEFENDER)]
+    assert give_way(walk, pose, 0, Role.ATTACKER, WALKS, behind) is walk
+    # the attacker walking into the defender waits, head where the strategy pointed it
+    waits = give_way(walk, pose, 0, Role.ATTACKER, WALKS, ahead_defender)
+    assert waits.table is None and (waits.head_yaw_rad, waits.head_pitch_rad) == (0.1, 0.4)
+    # the defender walking into the attacker steps away: the clear table that ends farthest from it
+    steps = give_way(walk, pose, 1, Role.DEFENDER, WALKS, ahead_attacker)
+    assert steps.table == "step_backward" and steps.state is State.APPROACH  # 0.97 m from it after
+    # ... unless no allowed step gets it farther from the mate (the left side step ends as far): it waits
+    stuck = give_way(walk, pose, 1, Role.DEFENDER, WALKS, ahead_attacker, allowed=lambda p: p.dy_m > 0)
+    assert stuck.table is None
+    none = give_way(walk, pose, 1, Role.DEFENDER, WALKS, ahead_attacker, allowed=lambda p: False)
+    assert none.table is None
+    # a defender standing in place steps away when the attacker comes within the yield distance
+    still = Decision(None, State.DEFEND, "in place", 0.0, 0.3)
+    assert give_way(still, pose, 1, Role.DEFENDER, WALKS, ahead_attacker).table == "step_backward"
+    assert give_way(still, pose, 1, Role.DEFENDER, WALKS, far) is still
+    # two attackers (roles not agreed yet): the higher robot id yields
+    first = [Mate(0, np.array([0.9, 0.1]), Role.ATTACKER)]
+    assert give_way(walk, pose, 1, Role.ATTACKER, WALKS, first).table == "step_backward"
+    assert give_way(walk, pose, 0, Role.ATTACKER, WALKS, ahead_attacker).table is None

@@ -4,7 +4,8 @@ Robot 0 is recorded as in the one-robot recording (`gaitlab.present.rerun.episod
 detections, particles, decisions, estimate errors, under `field/robot`, `camera`, `strategy/decisions`,
 `plots`). Added for the team (timeline `time`, the simulated time [s]):
 
-    field/robot{i}/truth, /trail, /estimate   robot i ≥ 1 as robot 0 (its true pose every 0.1 s, path, estimate after each decision)
+    field/robot{i}/truth, /estimate   robot i ≥ 1 as robot 0: its true pose every 0.1 s, its estimate after each decision
+    field/robot{i}/trail       its whole true path (static)
     field/robot{i}/messages    where robot i's team messages put it (a white arrow), as sent
     field/robot/messages       the same for robot 0
     strategy/robot{i}          robot i's decisions ("robot i: state: table (why)")
@@ -96,17 +97,10 @@ def _log_mate(rec: rr.RecordingStream, index: int, member: TeamMember) -> None:
                 origins=position, vectors=ARROW_M * np.column_stack([np.cos(yaw), np.sin(yaw)])
             ),
         )
-        rec.log(
+        rec.log(  # its whole path (the blueprint shows robot 0's trail up to the cursor only)
             f"{entity}/trail",
-            rr.LineStrips2D.from_fields(radii=0.015, colors=colour, draw_order=10),
+            rr.LineStrips2D([position], radii=0.015, colors=colour, draw_order=10),
             static=True,
-        )
-        rec.send_columns(
-            f"{entity}/trail",
-            [time],
-            rr.LineStrips2D.columns(
-                strips=np.stack([np.vstack([position[:1], position[:-1]]), position], axis=1)
-            ),
         )
     for step in member.steps:
         rec.set_time(TIMELINE, duration=step.time_s)
