@@ -12,8 +12,8 @@ import pytest
 
 from runtime.soccer.field import RobotPose, load_field
 from runtime.soccer.localization import ParticleFilter
-from runtime.soccer.team_message import Role, TeamReceiver, TeamSender
 from runtime.soccer.strategy import Decision, Primitive, State, compose
+from runtime.soccer.team_message import Role, TeamReceiver, TeamSender
 from runtime.soccer.team_play import (
     Mate,
     TeamPlayParameters,
