@@ -7,7 +7,8 @@ other). Every robot is a `TeamMember`: the one-robot `SimulatedEpisode` on its r
 scene, plus its `TeamLink`. Before every decision it reads its socket and takes the role
 `runtime.soccer.team_play` gives it (the robot soonest behind the ball attacks, the others defend on the
 line own goal → ball); it sends its message after every decision and every `MESSAGE_PERIOD_S` while a
-table plays (a robot on the field sends several a second). A table that would walk it into a team-mate
+table plays (a robot on the field sends several a second), with its pose estimate moved on by the
+table's planned motion so far (seeing only at the stops, the estimate itself waits for the table's end). A table that would walk it into a team-mate
 is replaced by a step away or a moment's wait (`runtime.soccer.team_play.give_way`).
 
 The robots are stepped together (`runtime.sim.lockstep`): each robot's loop runs in its own thread;
@@ -42,7 +43,8 @@ from runtime.sim.lockstep import Lockstep
 from runtime.sim.simulated_episode import SimulatedEpisode
 from runtime.sim.team_scene import build_team_scene, place_team, robot_prefix, team_sims
 from runtime.soccer.field import FieldDescription, RobotPose
-from runtime.soccer.strategy import Decision, Primitive
+from runtime.soccer.odometry import planned_robot_poses, relative_pose
+from runtime.soccer.strategy import Decision, Primitive, compose
 from runtime.soccer.team_link import TeamLink
 from runtime.soccer.team_message import Role
 from runtime.soccer.team_play import TeamPlayParameters, give_way
@@ -68,6 +70,8 @@ class TeamMember(SimulatedEpisode):
     def __init__(self, *args: Any, **kwargs: Any):
         super().__init__(*args, **kwargs)
         self._next_message_s = 0.0
+        self._planned: np.ndarray | None = None
+        """R's planned poses through the table playing (`planned_robot_poses`), None between tables."""
 
     def step(self) -> Outcome | None:
         """Take the role the team messages give, decide and act (`Episode.step`), tell the team."""
@@ -91,15 +95,31 @@ class TeamMember(SimulatedEpisode):
             functools.partial(self.strategy.stays_in_play, pose),
         )
 
-    def tell_team(self) -> None:
-        """Send the team message now."""
-        self.link.send(self.time_s)
+    def tell_team(self, pose: RobotPose | None = None) -> None:
+        """Send the team message now (with `pose` instead of the pose estimate)."""
+        self.link.send(self.time_s, pose)
         self._next_message_s = self.time_s + MESSAGE_PERIOD_S
+
+    def play(self, primitive: Primitive, decision: Decision) -> Outcome | None:
+        self._planned = planned_robot_poses(self.tables[primitive.name])
+        try:
+            return super().play(primitive, decision)
+        finally:
+            self._planned = None
 
     def _watch(self, k: int, state: RobotState) -> None:
         super()._watch(k, state)
         if state.time_s >= self._next_message_s:
-            self.tell_team()
+            self.tell_team(self._pose_now(k))
+
+    def _pose_now(self, k: int) -> RobotPose | None:
+        """While a table plays, at its period k: the pose estimate moved on by the table's planned
+        motion not yet given to the localization (what odometry would make of it on the robot)."""
+        if self._planned is None:
+            return None
+        fed = 0 if self._odometry is None else self._odometry.row
+        row = min(max(k - self._ramp_rows, fed), len(self._planned) - 1)
+        return compose(self.world_model.robot_pose, *relative_pose(self._planned[fed], self._planned[row]))
 
 
 @dataclass

@@ -3,7 +3,8 @@ messages it hears (`runtime.soccer.team_play`).
 
 A `TeamLink` owns a `TeamReceiver` (loopback, a free port by default) and one `TeamSender` per
 team-mate (`connect`). `send` puts the robot's estimates (pose, ball) and its role in a team message
-to every team-mate; `take_role` reads every message waiting into the world model and runs
+to every team-mate; `take_role` reads every message waiting into the world model (keeping each
+mate's previous message too, for its velocity: `mates`) and runs
 `team_roles` on it: the robot soonest behind the ball attacks, the others defend, with the
 attacker's hysteresis as this robot last saw it. Every role change is kept (`role_changes`).
 
@@ -13,9 +14,11 @@ Frames and units: field frame F; times [s] on the robot's clock.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 
 import numpy as np
 
+from runtime.soccer.field import RobotPose
 from runtime.soccer.team_message import LOOPBACK, Role, TeamMessage, TeamReceiver, TeamSender
 from runtime.soccer.team_play import Mate, TeamPlayParameters, team_roles
 from runtime.soccer.world_model import WorldModel
@@ -50,6 +53,8 @@ class TeamLink:
         """(time sent [s], message) of every message sent."""
         self.received = 0
         """Messages read from the socket."""
+        self._previous: dict[int, TeamMessage] = {}
+        """Each team-mate's message before its latest (its velocity)."""
 
     @property
     def port(self) -> int:
@@ -60,10 +65,15 @@ class TeamLink:
         """Send to the team-mates listening on `ports` (at `host`)."""
         self.senders = [TeamSender(port=port, host=host) for port in ports]
 
-    def send(self, now_s: float) -> None:
-        """This robot's team message (its current estimates and role) to every team-mate."""
+    def send(self, now_s: float, pose: RobotPose | None = None) -> None:
+        """This robot's team message (its estimates and role, stamped `now_s`) to every team-mate; `pose`
+        instead of the world model's estimate (while a table plays: the estimate moved on by the
+        table's planned motion so far)."""
         self.sequence += 1
         message = self.world_model.team_message(self.robot_id, self.sequence, self.role or Role.NONE)
+        message = replace(message, timestamp_s=now_s)
+        if pose is not None:
+            message = replace(message, x_m=pose.x_m, y_m=pose.y_m, yaw_rad=pose.yaw_rad)
         for sender in self.senders:
             sender.send(message)
         self.sent.append((now_s, message))
@@ -71,7 +81,12 @@ class TeamLink:
     def take_role(self, now_s: float) -> Role:
         """Read the messages waiting, then this robot's role from `team_roles` (attacker while nobody
         knows where the ball is: it searches)."""
-        self.received += self.world_model.poll(self.receiver, received_s=now_s)
+        for message in self.receiver.receive_all():
+            kept = self.world_model.team.get(message.robot_id)
+            if kept is not None and message.timestamp_s > kept.message.timestamp_s:
+                self._previous[message.robot_id] = kept.message
+            self.world_model.ingest(message, now_s)
+            self.received += 1
         roles = team_roles(self.world_model, self.robot_id, self.goal_m, self.attacker, self.parameters)
         role = roles.get(self.robot_id, Role.ATTACKER)
         self.attacker = next((robot for robot, r in roles.items() if r is Role.ATTACKER), None)
@@ -81,14 +96,19 @@ class TeamLink:
         return role
 
     def mates(self) -> list[Mate]:
-        """Every team-mate heard from, where its last message put it, however old (for giving way: a
-        mate that fell lies where it last was)."""
-        return [
-            Mate(
-                mate.message.robot_id, np.array([mate.message.x_m, mate.message.y_m]), Role(mate.message.role)
-            )
-            for _, mate in sorted(self.world_model.team.items())
-        ]
+        """Every team-mate heard from, where its last message put it, however old, moving at the
+        velocity of its last two messages; standing when it has been silent for the team timeout (for
+        giving way: a mate that fell lies where it last was)."""
+        mates = []
+        for robot_id, mate in sorted(self.world_model.team.items()):
+            latest, previous = mate.message, self._previous.get(robot_id)
+            xy = np.array([latest.x_m, latest.y_m])
+            velocity = np.zeros(2)
+            silent = self.world_model.time_s - mate.received_s > self.world_model.team_timeout_s
+            if previous is not None and not silent:
+                velocity = (xy - [previous.x_m, previous.y_m]) / (latest.timestamp_s - previous.timestamp_s)
+            mates.append(Mate(robot_id, xy, Role(latest.role), velocity))
+        return mates
 
     def close(self) -> None:
         self.receiver.close()

@@ -12,9 +12,11 @@ its role unless another robot is faster by `hysteresis_s`, so that two robots at
 do not swap roles at every message; equal times go to the lower robot id.
 
 Giving way (`give_way`): the strategy knows nothing of team-mates, so a table it picks may walk the
-robot into one (in MuJoCo two robots that meet trip each other up). A table whose straight way from
-the robot's pose to where it ends passes within `clearance_m` of a team-mate (where the mate last said
-it was, however old the message: a silent mate may lie where it fell), coming closer, is not played:
+robot into one (in MuJoCo two robots that meet trip each other up). A table that, walked at a constant
+rate along its straight way from the robot's pose to where it ends, brings the robot within
+`clearance_m` of a team-mate moving on at the velocity its last two messages show (where the mate last
+said it was, standing, when it has been silent: a silent mate may lie where it fell), coming closer, is
+not played:
 the robot that yields (the defender to the attacker; between equal roles the higher robot id) steps
 away from the mate instead (the table that leaves it farthest from it), and also steps away whenever
 a mate with the right of way comes within `YIELD_DISTANCE_M`; the other waits a moment with its head
@@ -27,7 +29,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -139,11 +141,13 @@ YIELD_DISTANCE_M = 1.2
 
 @dataclass(frozen=True)
 class Mate:
-    """A team-mate as its last message put it: robot id, (x, y) in F [m], role."""
+    """A team-mate as its messages put it: robot id, (x, y) in F now [m], role, and its velocity in F
+    from its last two messages [m/s] (zero when unknown or silent)."""
 
     robot_id: int
     xy_m: np.ndarray
     role: Role
+    velocity_m_s: np.ndarray = field(default_factory=lambda: np.zeros(2))
 
     def has_way_over(self, robot_id: int, role: Role) -> bool:
         """Whether this mate has the right of way over robot `robot_id` playing `role`: the attacker
@@ -152,22 +156,23 @@ class Mate:
         return (attacks and not mine) or (attacks == mine and self.robot_id < robot_id)
 
 
-def closest_approach_m(pose: RobotPose, primitive: Primitive, mate_xy_m: np.ndarray) -> tuple[float, float]:
-    """(distance now, closest distance along the table's straight way from `pose` to where it ends)
-    between R and a team-mate at `mate_xy_m` in F [m]."""
+def closest_approach_m(pose: RobotPose, primitive: Primitive, mate: Mate) -> tuple[float, float]:
+    """(distance now, closest distance while the table plays) between R, moving at a constant rate along
+    the table's straight way from `pose` to where it ends, and the team-mate moving at its velocity [m]."""
     start = np.array([pose.x_m, pose.y_m])
     end_pose = compose(pose, primitive.dx_m, primitive.dy_m, primitive.dyaw_rad)
-    way = np.array([end_pose.x_m, end_pose.y_m]) - start
-    mate = np.asarray(mate_xy_m, dtype=float)[:2]
-    length2 = float(way @ way)
-    along = 0.0 if length2 == 0.0 else float(np.clip((mate - start) @ way / length2, 0.0, 1.0))
-    return float(np.hypot(*(mate - start))), float(np.hypot(*(start + along * way - mate)))
+    duration = max(primitive.duration_s, 1e-9)
+    relative_velocity = (np.array([end_pose.x_m, end_pose.y_m]) - start) / duration - mate.velocity_m_s
+    offset = start - np.asarray(mate.xy_m, dtype=float)[:2]
+    speed2 = float(relative_velocity @ relative_velocity)
+    when = 0.0 if speed2 == 0.0 else float(np.clip(-(offset @ relative_velocity) / speed2, 0.0, duration))
+    return float(np.hypot(*offset)), float(np.hypot(*(offset + when * relative_velocity)))
 
 
 def in_the_way(pose: RobotPose, primitive: Primitive, mates: Sequence[Mate], clearance_m: float) -> bool:
     """Whether `primitive` from `pose` brings R within `clearance_m` of a team-mate, closer than now."""
     for mate in mates:
-        now, closest = closest_approach_m(pose, primitive, mate.xy_m)
+        now, closest = closest_approach_m(pose, primitive, mate)
         if closest < clearance_m and closest < now - 1e-6:
             return True
     return False

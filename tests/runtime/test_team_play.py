@@ -13,6 +13,7 @@ import pytest
 from runtime.soccer.field import RobotPose, load_field
 from runtime.soccer.localization import ParticleFilter
 from runtime.soccer.strategy import Decision, Primitive, State, compose
+from runtime.soccer.team_link import TeamLink
 from runtime.soccer.team_message import Role, TeamReceiver, TeamSender
 from runtime.soccer.team_play import (
     Mate,
@@ -125,16 +126,19 @@ BY_NAME = {p.name: p for p in WALKS}
 
 def test_closest_approach_against_a_dense_sampling() -> None:
     rng = np.random.default_rng(3)
-    for _ in range(200):
+    for trial in range(200):
         pose = RobotPose(*rng.uniform(-3, 3, 2), rng.uniform(-math.pi, math.pi))
-        walk = Primitive("w", *rng.uniform(-1, 1, 2), rng.uniform(-1, 1), 2.0)
-        mate = rng.uniform(-3, 3, 2)
+        walk = Primitive("w", *rng.uniform(-1, 1, 2), rng.uniform(-1, 1), rng.uniform(0.5, 4.0))
+        velocity = np.zeros(2) if trial % 2 else rng.uniform(-0.3, 0.3, 2)
+        mate = Mate(1, rng.uniform(-3, 3, 2), Role.DEFENDER, velocity)
         end = compose(pose, walk.dx_m, walk.dy_m, walk.dyaw_rad)
-        shares = np.linspace(0.0, 1.0, 20001)[:, None]
-        way = np.array([pose.x_m, pose.y_m]) + shares * (np.array([end.x_m, end.y_m]) - [pose.x_m, pose.y_m])
+        start = np.array([pose.x_m, pose.y_m])
+        t = np.linspace(0.0, walk.duration_s, 20001)[:, None]
+        robot = start + t / walk.duration_s * (np.array([end.x_m, end.y_m]) - start)
+        mate_way = mate.xy_m + t * velocity
         now, closest = closest_approach_m(pose, walk, mate)
-        assert now == pytest.approx(math.hypot(mate[0] - pose.x_m, mate[1] - pose.y_m), abs=1e-12)
-        assert closest == pytest.approx(float(np.min(np.hypot(*(way - mate).T))), abs=1e-4)
+        assert now == pytest.approx(float(np.hypot(*(mate.xy_m - start))), abs=1e-12)
+        assert closest == pytest.approx(float(np.min(np.hypot(*(robot - mate_way).T))), abs=1e-4)
 
 
 def test_who_gives_way_to_whom() -> None:
@@ -167,3 +171,34 @@ def test_who_gives_way_to_whom() -> None:
     first = [Mate(0, np.array([0.9, 0.1]), Role.ATTACKER)]
     assert give_way(walk, pose, 1, Role.ATTACKER, WALKS, first).table == "step_backward"
     assert give_way(walk, pose, 0, Role.ATTACKER, WALKS, ahead_attacker).table is None
+
+
+def test_a_team_link_hears_where_its_mate_is_and_how_fast_it_walks() -> None:
+    """Robot 0 sends two messages over loopback UDP, 0.5 s apart, the second with the pose its table
+    has moved it to; robot 1 reads both and sees the mate there, moving at their difference over 0.5 s;
+    once robot 0 has been silent for the team timeout it counts as standing where it last was."""
+    worlds = [_world(RobotPose(0.0, 0.0, 0.0)), _world(RobotPose(2.0, 1.0, 0.0))]
+    links = [TeamLink(index, world, GOAL, P) for index, world in enumerate(worlds)]
+    try:
+        links[0].connect([links[1].port])
+        links[1].connect([links[0].port])
+        links[0].send(0.0)
+        moved = RobotPose(0.1, 0.05, 0.2)
+        links[0].send(0.5, moved)
+        deadline = time.monotonic() + 2.0
+        while links[1].received < 2 and time.monotonic() < deadline:
+            links[1].take_role(0.6)
+            time.sleep(0.005)
+        worlds[1].time_s = 0.6
+        (mate,) = links[1].mates()
+        assert mate.robot_id == 0 and links[1].received == 2
+        np.testing.assert_allclose(mate.xy_m, [0.1, 0.05], atol=1e-6)  # float32 on the wire
+        first = links[0].sent[0][1]  # the pose estimate, a few mm off the start
+        expected = (np.array([0.1, 0.05]) - [first.x_m, first.y_m]) / 0.5
+        np.testing.assert_allclose(mate.velocity_m_s, expected, atol=1e-5)
+        assert [message.timestamp_s for _, message in links[0].sent] == [0.0, 0.5]
+        worlds[1].time_s = 0.6 + worlds[1].team_timeout_s + 0.1
+        np.testing.assert_array_equal(links[1].mates()[0].velocity_m_s, [0.0, 0.0])
+    finally:
+        for link in links:
+            link.close()
