@@ -4,9 +4,12 @@ messages it hears (`runtime.soccer.team_play`).
 A `TeamLink` owns a `TeamReceiver` (loopback, a free port by default) and one `TeamSender` per
 team-mate (`connect`). `send` puts the robot's estimates (pose, ball) and its role in a team message
 to every team-mate; `take_role` reads every message waiting into the world model (keeping each
-mate's previous message too, for its velocity: `mates`) and runs
-`team_roles` on it: the robot soonest behind the ball attacks, the others defend, with the
-attacker's hysteresis as this robot last saw it. Every role change is kept (`role_changes`).
+mate's previous message too, for its velocity: `mates`) and runs `team_roles` on it: the robot
+soonest behind the ball attacks, the others defend. The hysteresis goes to the robot that claims the
+attacker's role now (in its last message, or this robot itself; of two claims the lower id's), so
+that all robots count the same one as the current attacker. Each robot judges from its own estimates,
+so two may both find the other faster; when nobody claims the attacker's role, the robot with the
+lowest id takes it. Every role change is kept (`role_changes`).
 
 Frames and units: field frame F; times [s] on the robot's clock.
 """
@@ -45,8 +48,6 @@ class TeamLink:
         self.senders: list[TeamSender] = []
         self.sequence = 0
         self.role: Role | None = None
-        self.attacker: int | None = None
-        """The attacker as this robot last saw it (its hysteresis)."""
         self.role_changes: list[tuple[float, Role]] = []
         """(time [s], new role) at every change."""
         self.sent: list[tuple[float, TeamMessage]] = []
@@ -87,9 +88,15 @@ class TeamLink:
                 self._previous[message.robot_id] = kept.message
             self.world_model.ingest(message, now_s)
             self.received += 1
-        roles = team_roles(self.world_model, self.robot_id, self.goal_m, self.attacker, self.parameters)
+        heard = self.world_model.active_team_mates()
+        claims = [mate.message.robot_id for mate in heard if mate.message.role is Role.ATTACKER]
+        if self.role is Role.ATTACKER:
+            claims.append(self.robot_id)
+        attacker = min(claims, default=None)  # two claims: the lower id keeps it
+        roles = team_roles(self.world_model, self.robot_id, self.goal_m, attacker, self.parameters)
         role = roles.get(self.robot_id, Role.ATTACKER)
-        self.attacker = next((robot for robot, r in roles.items() if r is Role.ATTACKER), None)
+        if role is Role.DEFENDER and not claims and all(m.message.robot_id > self.robot_id for m in heard):
+            role = Role.ATTACKER  # the others defend too, by their own views: the lowest id attacks
         if role is not self.role:
             self.role = role
             self.role_changes.append((now_s, role))

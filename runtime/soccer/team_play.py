@@ -19,8 +19,9 @@ said it was, standing, when it has been silent: a silent mate may lie where it f
 not played:
 the robot that yields (the defender to the attacker; between equal roles the higher robot id) steps
 away from the mate instead (the table that leaves it farthest from it), and also steps away whenever
-a mate with the right of way comes within `YIELD_DISTANCE_M`; the other waits a moment with its head
-where the strategy pointed it (the one that yields clears the way).
+a mate with the right of way comes within `YIELD_DISTANCE_M`; the other takes the clear table that
+brings it nearest where its table would have (a way around), or, if none gets it nearer, waits a moment
+with its head where the strategy pointed it (the one that yields clears the way).
 
 Frames and units: field frame F (`runtime.soccer.field`); lengths [m], angles [rad], times [s].
 """
@@ -135,6 +136,9 @@ def team_roles(
 GIVE_WAY_CLEARANCE_M = 0.8
 """Closest a table may bring R to a team-mate's R [m]: two TULips facing each other touch feet at
 0.2 m; the margin covers the estimates' errors and the mate's own step meanwhile."""
+DETOUR_GAIN_M = 0.03
+"""A table around a team-mate is taken only if it brings R at least this much nearer where the blocked
+table would have left it [m]."""
 YIELD_DISTANCE_M = 1.2
 """A robot that yields steps away from a team-mate of priority that comes this close [m]."""
 
@@ -191,8 +195,9 @@ def give_way(
     """`decision` of robot `robot_id` at `pose` (module docstring), or instead: a step away from the
     team-mates (the `allowed` table, clear of them, that leaves it farthest from the nearest) when a
     mate with the right of way is within `YIELD_DISTANCE_M` or the table walks into a mate and this
-    robot yields to someone; a moment's wait when its table walks into a mate and no step away is
-    clear (or it yields to nobody: the others clear the way)."""
+    robot yields to someone; else, when its table walks into a mate, the clear table that brings it
+    nearest where that table would have (if nearer by `DETOUR_GAIN_M` than now: a way around), or a
+    moment's wait."""
     if not mates:
         return decision
     nearest = min(float(np.hypot(m.xy_m[0] - pose.x_m, m.xy_m[1] - pose.y_m)) for m in mates)
@@ -233,6 +238,31 @@ def give_way(
             )
     if not blocked:
         return decision
+    wanted = next(p for p in primitives if p.name == decision.table)
+    goal_pose = compose(pose, wanted.dx_m, wanted.dy_m, wanted.dyaw_rad)
+
+    def short_of_goal(primitive: Primitive) -> float:
+        end = compose(pose, primitive.dx_m, primitive.dy_m, primitive.dyaw_rad)
+        return float(np.hypot(end.x_m - goal_pose.x_m, end.y_m - goal_pose.y_m))
+
+    around = [
+        p
+        for p in primitives
+        if p.kick_foot is None
+        and p.translation_m > 0.0
+        and allowed(p)
+        and not in_the_way(pose, p, mates, clearance_m)
+    ]
+    if around:
+        best = min(around, key=short_of_goal)
+        if short_of_goal(best) < wanted.translation_m - DETOUR_GAIN_M:
+            return Decision(
+                best.name,
+                decision.state,
+                f"around a team-mate {nearest:.1f} m away",
+                decision.head_yaw_rad,
+                decision.head_pitch_rad,
+            )
     return Decision(
         None,
         decision.state,

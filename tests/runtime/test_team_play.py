@@ -152,8 +152,13 @@ def test_who_gives_way_to_whom() -> None:
     assert give_way(walk, pose, 0, Role.ATTACKER, WALKS, []) is walk
     behind = [Mate(1, np.array([-0.5, 0.0]), Role.DEFENDER)]
     assert give_way(walk, pose, 0, Role.ATTACKER, WALKS, behind) is walk
-    # the attacker walking into the defender waits, head where the strategy pointed it
-    waits = give_way(walk, pose, 0, Role.ATTACKER, WALKS, ahead_defender)
+    # the attacker walking into the defender goes as near as the clearance lets it (0.81 m after the
+    # short step), a way around that gets it nearer where the walk would have; with the defender
+    # right in front no table gets it nearer: it waits, head where the strategy pointed it
+    nearer = give_way(walk, pose, 0, Role.ATTACKER, WALKS, ahead_defender)
+    assert nearer.table == "step_forward" and nearer.reason.startswith("around")
+    in_front = [Mate(1, np.array([0.5, 0.0]), Role.DEFENDER)]
+    waits = give_way(walk, pose, 0, Role.ATTACKER, WALKS, in_front)
     assert waits.table is None and (waits.head_yaw_rad, waits.head_pitch_rad) == (0.1, 0.4)
     # the defender walking into the attacker steps away: the clear table that ends farthest from it
     steps = give_way(walk, pose, 1, Role.DEFENDER, WALKS, ahead_attacker)
@@ -170,7 +175,10 @@ def test_who_gives_way_to_whom() -> None:
     # two attackers (roles not agreed yet): the higher robot id yields
     first = [Mate(0, np.array([0.9, 0.1]), Role.ATTACKER)]
     assert give_way(walk, pose, 1, Role.ATTACKER, WALKS, first).table == "step_backward"
-    assert give_way(walk, pose, 0, Role.ATTACKER, WALKS, ahead_attacker).table is None
+    assert (
+        give_way(walk, pose, 0, Role.ATTACKER, WALKS, [Mate(1, np.array([0.5, 0.0]), Role.ATTACKER)]).table
+        is None
+    )
 
 
 def test_a_team_link_hears_where_its_mate_is_and_how_fast_it_walks() -> None:
