@@ -63,6 +63,11 @@ class Lockstep:
         self._stopped = False
         self._damping = JointCommand(0, CommandMode.DAMPING, np.zeros(self.sims[0].robot.nq))
 
+    @property
+    def resting(self) -> list[int]:
+        """The robots whose loop ended (damped, the physics going on without them)."""
+        return list(self._resting)
+
     def backend(self, index: int) -> LockstepSim:
         """Robot `index`'s backend for its `Player`."""
         return LockstepSim(self, index)

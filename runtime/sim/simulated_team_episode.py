@@ -19,8 +19,8 @@ tables afterwards. So a 4.6 s kick of one robot and the 1 s head motions of the 
 the 1 ms period, and neither waits for the other's table to end.
 
 The episode ends when a robot's referee sees a goal or an own goal (at the end of that robot's table),
-or when the time is up (at the first decision of any robot after the limit). A robot that falls lies damped where it fell (there is no get-up here) and the
-others play on without it; its messages stop, so after the team timeout the others no longer count on
+or when the time is up (at the first decision of any robot after the limit). A robot that falls lies damped where it fell (there is no get-up here), the
+others play on without it, and after `REMOVE_FALLEN_S` the referee takes it off the field; its messages stop, so after the team timeout the others no longer count on
 it. Every contact between two robots is logged; a fall within `COLLISION_FALL_WINDOW_S` of one is
 reported with it (`TeamEpisodeResult.falls`).
 
@@ -39,6 +39,7 @@ import numpy as np
 from runtime.backend import RobotState
 from runtime.robot.model import Robot
 from runtime.sim.episode import EpisodeResult, Outcome
+from runtime.sim.field_scene import place_robot
 from runtime.sim.lockstep import Lockstep
 from runtime.sim.simulated_episode import SimulatedEpisode
 from runtime.sim.team_scene import build_team_scene, place_team, robot_prefix, team_sims
@@ -55,6 +56,8 @@ MESSAGE_PERIOD_S = 0.5
 """A robot sends its team message this often while a table plays, and after every decision [s]."""
 CONTACT_EVERY = 10
 """Contacts between robots are looked for every this many physics steps."""
+REMOVE_FALLEN_S = 10.0
+"""A robot that fell is taken off the field (laid beyond the touch line) after lying this long [s]."""
 COLLISION_FALL_WINDOW_S = 3.0
 """A fall this soon after a contact with another robot is reported with that contact [s]."""
 HYSTERESIS_S = 10.0
@@ -169,7 +172,11 @@ class SimulatedTeamEpisode:
         sims = team_sims(robot, model, len(self.starts))
         place_team(sims, self.starts)
         self.model, self.data = model, sims[0].data
-        self.lockstep = Lockstep(sims, after_step=self._log_contacts)
+        self.lockstep = Lockstep(sims, after_step=self._after_step)
+        self.removed: dict[int, float] = {}
+        """Robots the referee took off the field (lying for `REMOVE_FALLEN_S`), and when [s]."""
+        dimensions = field_description.dimensions
+        self._outside_y_m = dimensions.width_m / 2 + dimensions.border_strip_width_m + 1.5
         self._member_arguments = (robot, field_description, vision, tables, ball_m, seed)
         self._keep_frames, self._frame_rate_hz = keep_frames, frame_rate_hz
         self.members: list[TeamMember] = []
@@ -292,11 +299,28 @@ class SimulatedTeamEpisode:
 
     # -- contacts -------------------------------------------------------------------------------
 
-    def _log_contacts(self) -> None:
-        """After a physics step: which robots touch (every `CONTACT_EVERY` steps)."""
+    def _after_step(self) -> None:
+        """After a physics step (every `CONTACT_EVERY` steps): which robots touch, and the referee takes
+        off the field a robot that has lain for `REMOVE_FALLEN_S`."""
         self._steps += 1
         if self._steps % CONTACT_EVERY:
             return
+        self._log_contacts()
+        for index in self.lockstep.resting:
+            events = self.members[index].player.supervisor.events if index < len(self.members) else []
+            if index not in self.removed and events and self.time_s - events[0].time_s >= REMOVE_FALLEN_S:
+                self._remove(index)
+
+    def _remove(self, index: int) -> None:
+        """Robot `index` lying beyond the touch line, out of everyone's way."""
+        sim = self.lockstep.sims[index]
+        position, _ = sim.base_pose()
+        outside_y_m = self._outside_y_m + 1.5 * index
+        place_robot(sim, RobotPose(0.0, outside_y_m - float(position[1]), 0.0))
+        self.removed[index] = self.time_s
+
+    def _log_contacts(self) -> None:
+        """Which robots touch now."""
         data, now = self.data, float(self.data.time)
         count = int(data.ncon)
         pairs: set[tuple[int, int]] = set()

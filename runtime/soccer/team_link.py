@@ -26,6 +26,10 @@ from runtime.soccer.team_message import LOOPBACK, Role, TeamMessage, TeamReceive
 from runtime.soccer.team_play import Mate, TeamPlayParameters, team_roles
 from runtime.soccer.world_model import WorldModel
 
+SILENT_MATE_KEPT_S = 15.0
+"""A team-mate silent for longer is no longer avoided where it last was [s]: a robot that fell and
+stayed down has been taken off the field by then (the team episode's referee does it after 10 s)."""
+
 
 class TeamLink:
     """Robot `robot_id`'s messages and role; see the module docstring. `goal_m` is the opponent's goal
@@ -103,11 +107,13 @@ class TeamLink:
         return role
 
     def mates(self) -> list[Mate]:
-        """Every team-mate heard from, where its last message put it, however old, moving at the
-        velocity of its last two messages; standing when it has been silent for the team timeout (for
-        giving way: a mate that fell lies where it last was)."""
+        """Every team-mate heard from within `SILENT_MATE_KEPT_S`, where its last message put it, moving
+        at the velocity of its last two messages; standing when it has been silent for the team timeout
+        (for giving way: a mate that fell lies where it last was)."""
         mates = []
         for robot_id, mate in sorted(self.world_model.team.items()):
+            if self.world_model.time_s - mate.received_s > SILENT_MATE_KEPT_S:
+                continue  # a referee has taken it off the field by now
             latest, previous = mate.message, self._previous.get(robot_id)
             xy = np.array([latest.x_m, latest.y_m])
             velocity = np.zeros(2)

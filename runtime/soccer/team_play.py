@@ -14,9 +14,9 @@ do not swap roles at every message; equal times go to the lower robot id.
 Giving way (`give_way`): the strategy knows nothing of team-mates, so a table it picks may walk the
 robot into one (in MuJoCo two robots that meet trip each other up). A table that, walked at a constant
 rate along its straight way from the robot's pose to where it ends, brings the robot within
-`clearance_m` of a team-mate moving on at the velocity its last two messages show (where the mate last
-said it was, standing, when it has been silent: a silent mate may lie where it fell), coming closer, is
-not played:
+`clearance_m` of a team-mate, standing or moving on for a second at the velocity its last two messages
+show (where the mate last said it was, standing, when it has been silent: a silent mate may lie where
+it fell), coming closer, is not played:
 the robot that yields (the defender to the attacker; between equal roles the higher robot id) steps
 away from the mate instead (the table that leaves it farthest from it), and also steps away whenever
 a mate with the right of way comes within `YIELD_DISTANCE_M`; the other takes the clear table that
@@ -139,6 +139,8 @@ GIVE_WAY_CLEARANCE_M = 0.8
 DETOUR_GAIN_M = 0.03
 """A table around a team-mate is taken only if it brings R at least this much nearer where the blocked
 table would have left it [m]."""
+MATE_MOTION_HORIZON_S = 1.0
+"""A team-mate is taken to go on at its velocity for this long, then to stand [s]."""
 YIELD_DISTANCE_M = 1.2
 """A robot that yields steps away from a team-mate of priority that comes this close [m]."""
 
@@ -162,15 +164,27 @@ class Mate:
 
 def closest_approach_m(pose: RobotPose, primitive: Primitive, mate: Mate) -> tuple[float, float]:
     """(distance now, closest distance while the table plays) between R, moving at a constant rate along
-    the table's straight way from `pose` to where it ends, and the team-mate moving at its velocity [m]."""
+    the table's straight way from `pose` to where it ends, and the team-mate: the nearer of the mate
+    standing and the mate going on at its velocity for `MATE_MOTION_HORIZON_S`, then standing (a
+    velocity from two messages is only as good as the two estimates) [m]."""
     start = np.array([pose.x_m, pose.y_m])
     end_pose = compose(pose, primitive.dx_m, primitive.dy_m, primitive.dyaw_rad)
     duration = max(primitive.duration_s, 1e-9)
-    relative_velocity = (np.array([end_pose.x_m, end_pose.y_m]) - start) / duration - mate.velocity_m_s
+    own_velocity = (np.array([end_pose.x_m, end_pose.y_m]) - start) / duration
     offset = start - np.asarray(mate.xy_m, dtype=float)[:2]
-    speed2 = float(relative_velocity @ relative_velocity)
-    when = 0.0 if speed2 == 0.0 else float(np.clip(-(offset @ relative_velocity) / speed2, 0.0, duration))
-    return float(np.hypot(*offset)), float(np.hypot(*(offset + when * relative_velocity)))
+    closest = _closest(offset, own_velocity, duration)
+    horizon = min(duration, MATE_MOTION_HORIZON_S)
+    moving = _closest(offset, own_velocity - mate.velocity_m_s, horizon)
+    after = offset + horizon * (own_velocity - mate.velocity_m_s)
+    standing_after = _closest(after, own_velocity, duration - horizon)
+    return float(np.hypot(*offset)), min(closest, moving, standing_after)
+
+
+def _closest(offset: np.ndarray, velocity: np.ndarray, duration: float) -> float:
+    """min over t in [0, duration] of |offset + t velocity| [m]."""
+    speed2 = float(velocity @ velocity)
+    when = 0.0 if speed2 == 0.0 else float(np.clip(-(offset @ velocity) / speed2, 0.0, duration))
+    return float(np.hypot(*(offset + when * velocity)))
 
 
 def in_the_way(pose: RobotPose, primitive: Primitive, mates: Sequence[Mate], clearance_m: float) -> bool:

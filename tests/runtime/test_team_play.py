@@ -16,6 +16,7 @@ from runtime.soccer.strategy import Decision, Primitive, State, compose
 from runtime.soccer.team_link import TeamLink
 from runtime.soccer.team_message import Role, TeamReceiver, TeamSender
 from runtime.soccer.team_play import (
+    MATE_MOTION_HORIZON_S,
     Mate,
     TeamPlayParameters,
     assign_roles,
@@ -135,10 +136,11 @@ def test_closest_approach_against_a_dense_sampling() -> None:
         start = np.array([pose.x_m, pose.y_m])
         t = np.linspace(0.0, walk.duration_s, 20001)[:, None]
         robot = start + t / walk.duration_s * (np.array([end.x_m, end.y_m]) - start)
-        mate_way = mate.xy_m + t * velocity
+        moving = mate.xy_m + np.minimum(t, MATE_MOTION_HORIZON_S) * velocity  # then standing
         now, closest = closest_approach_m(pose, walk, mate)
         assert now == pytest.approx(float(np.hypot(*(mate.xy_m - start))), abs=1e-12)
-        assert closest == pytest.approx(float(np.min(np.hypot(*(robot - mate_way).T))), abs=1e-4)
+        brute = min(np.min(np.hypot(*(robot - way).T)) for way in (moving, mate.xy_m + 0.0 * t))
+        assert closest == pytest.approx(float(brute), abs=1e-4)
 
 
 def test_who_gives_way_to_whom() -> None:
