@@ -19,10 +19,11 @@ tables afterwards. So a 4.6 s kick of one robot and the 1 s head motions of the 
 the 1 ms period, and neither waits for the other's table to end.
 
 The episode ends when a robot's referee sees a goal or an own goal (at the end of that robot's table),
-or when the time is up (at the first decision of any robot after the limit). A robot that falls lies damped where it fell (there is no get-up here), the
-others play on without it, and after `REMOVE_FALLEN_S` the referee takes it off the field; its messages stop, so after the team timeout the others no longer count on
-it. Every contact between two robots is logged; a fall within `COLLISION_FALL_WINDOW_S` of one is
-reported with it (`TeamEpisodeResult.falls`).
+or when the time is up (at the first decision of any robot after the limit). A robot that falls lies
+damped where it fell (there is no get-up here) and the others play on without it; after
+`REMOVE_FALLEN_S` the referee takes it off the field. Its messages stop, so after the team timeout
+the others no longer count on it. Every contact between two robots is logged; a fall within
+`COLLISION_FALL_WINDOW_S` of one is reported with it (`TeamEpisodeResult.falls`).
 
 Frames and units as `runtime.sim.episode`.
 """
