@@ -43,9 +43,12 @@ def test_two_robots_share_the_ball_and_split_the_roles(team_run: dict[str, Any])
     assert len(robots) == 2 and episode["time_s"] >= TIME_LIMIT_S
     for robot, mate in ((robots[0], robots[1]), (robots[1], robots[0])):
         assert robot["decisions"] > 5 and robot["outcome"] == episode["outcome"]
-        # several messages a second, and only the team-mate's arrive (a robot ignores its own)
+        # two messages a second, and only the team-mate's arrive (a robot ignores its own); unread at
+        # the end: those sent since the robot's last decision, during at most its longest table (the
+        # 3.2 m walk, 8.2 s)
         assert robot["messages_sent"] >= 2 * TIME_LIMIT_S
-        assert 0.9 * mate["messages_sent"] <= robot["messages_received"] <= mate["messages_sent"]
+        unread = mate["messages_sent"] - robot["messages_received"]
+        assert 0 <= unread <= 2 * 8.2 + 2, (robot, mate)
         assert robot["localization_error_m"] < 0.3
     latest = {index: role for _, index, role in team["role_changes"]}
     assert sorted(latest.values()) == ["attacker", "defender"], team["role_changes"]
