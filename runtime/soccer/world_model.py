@@ -166,6 +166,8 @@ class WorldModel:
         self.team_timeout_s = team_timeout_s
         self.time_s = 0.0
         self.last_ball_seen_s = -math.inf
+        self.last_ball_missed_s = -math.inf
+        """When the ball was last not seen where the estimate put it, in plain view [s]."""
         self.attitude = Attitude(0.0, 0.0, 0.0, 0.0, 0.0)
         self.team: dict[int, TeamMate] = {}
 
@@ -209,6 +211,7 @@ class WorldModel:
         self.time_s = max(self.time_s, time_s)
         self.ball_filter = BallFilter(self.ball_filter.parameters)
         self.last_ball_seen_s = -math.inf
+        self.last_ball_missed_s = time_s
 
     def predict(self, time_s: float) -> None:
         """Advance the clock and the ball filter to `time_s` [s]."""
@@ -247,7 +250,7 @@ class WorldModel:
 
     def ball(self) -> BallEstimate | None:
         """Own ball estimate predicted to now; else the freshest team-mate's (if any, within the team
-        timeout); None if nobody has seen it."""
+        timeout, seen after this robot last missed the ball in plain view); None if nobody has seen it."""
         if self.ball_filter.initialized:
             self.ball_filter.predict(self.time_s)
             state = self.ball_filter.state
@@ -258,10 +261,12 @@ class WorldModel:
                 self.last_ball_seen_s,
                 True,
             )
-        shared = [
+        shared = [  # a mate's ball seen before this robot missed it in plain view is no evidence
             mate
             for mate in self.active_team_mates()
-            if mate.message.ball_valid and math.isfinite(mate.message.ball_age_s)
+            if mate.message.ball_valid
+            and math.isfinite(mate.message.ball_age_s)
+            and mate.received_s - mate.message.ball_age_s > self.last_ball_missed_s
         ]
         if not shared:
             return None

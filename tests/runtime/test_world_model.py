@@ -250,3 +250,19 @@ def test_position_diffusion_lets_a_nudged_ball_be_found_again() -> None:
         moved[name] = float(ball.position_m[0] - 1.0)
     print(f"\nestimate moved towards a detection 0.3 m off: {moved}")
     assert moved["episodes"] > 0.4 * 0.3 and moved["static"] < 0.03 * 0.3
+
+
+def test_a_team_mates_ball_seen_before_the_robot_missed_it_is_ignored() -> None:
+    """A kicked ball is not where the robot's estimate put it: the robot forgets it (`missed_ball`).
+    A team-mate's older sighting of it there must not bring it back (in a two-robot episode the
+    attacker kicked again and again at a ball its team-mate had seen before the first kick)."""
+    world = _world(RobotPose())
+    world.predict(10.0)
+    world.missed_ball(10.0)
+    world.ingest(_message(robot_id=2, ball_age_s=1.5), received_s=10.5)  # seen at 9.0 s
+    assert world.ball() is None
+    world.ingest(
+        _message(robot_id=2, sequence=42, ball_age_s=0.2, ball_x_m=3.0), received_s=10.5
+    )  # at 10.3 s
+    ball = world.ball()
+    assert ball is not None and not ball.seen_by_self and ball.position_m[0] == pytest.approx(3.0)
