@@ -227,39 +227,17 @@ def give_way(
     if not blocked and not pressed:
         return decision
 
+    def instead(table: str | None, reason: str) -> Decision:
+        return Decision(table, decision.state, reason, decision.head_yaw_rad, decision.head_pitch_rad)
+
+    def end_of(primitive: Primitive) -> np.ndarray:
+        end = compose(pose, primitive.dx_m, primitive.dy_m, primitive.dyaw_rad)
+        return np.array([end.x_m, end.y_m])
+
     def nearest_after(primitive: Primitive) -> float:
-        end = compose(pose, primitive.dx_m, primitive.dy_m, primitive.dyaw_rad)
-        return min(float(np.hypot(end.x_m - m.xy_m[0], end.y_m - m.xy_m[1])) for m in mates)
+        return min(float(np.hypot(*(end_of(primitive) - m.xy_m))) for m in mates)
 
-    if yields:
-        away = [
-            p
-            for p in primitives
-            if p.kick_foot is None
-            and p.translation_m > 0.0
-            and allowed(p)
-            and not in_the_way(pose, p, mates, clearance_m)
-            and nearest_after(p) > nearest
-        ]
-        if away:
-            best = max(away, key=nearest_after)
-            return Decision(
-                best.name,
-                decision.state,
-                f"give way to a team-mate {nearest:.1f} m away",
-                decision.head_yaw_rad,
-                decision.head_pitch_rad,
-            )
-    if not blocked:
-        return decision
-    wanted = next(p for p in primitives if p.name == decision.table)
-    goal_pose = compose(pose, wanted.dx_m, wanted.dy_m, wanted.dyaw_rad)
-
-    def short_of_goal(primitive: Primitive) -> float:
-        end = compose(pose, primitive.dx_m, primitive.dy_m, primitive.dyaw_rad)
-        return float(np.hypot(end.x_m - goal_pose.x_m, end.y_m - goal_pose.y_m))
-
-    around = [
+    clear = [
         p
         for p in primitives
         if p.kick_foot is None
@@ -267,20 +245,14 @@ def give_way(
         and allowed(p)
         and not in_the_way(pose, p, mates, clearance_m)
     ]
-    if around:
-        best = min(around, key=short_of_goal)
-        if short_of_goal(best) < wanted.translation_m - DETOUR_GAIN_M:
-            return Decision(
-                best.name,
-                decision.state,
-                f"around a team-mate {nearest:.1f} m away",
-                decision.head_yaw_rad,
-                decision.head_pitch_rad,
-            )
-    return Decision(
-        None,
-        decision.state,
-        f"wait: a team-mate {nearest:.1f} m away is in the way",
-        decision.head_yaw_rad,
-        decision.head_pitch_rad,
-    )
+    away = [p for p in clear if nearest_after(p) > nearest]
+    if yields and away:
+        return instead(max(away, key=nearest_after).name, f"give way to a team-mate {nearest:.1f} m away")
+    if not blocked:
+        return decision
+    wanted = next(p for p in primitives if p.name == decision.table)
+    if clear:
+        best = min(clear, key=lambda p: float(np.hypot(*(end_of(p) - end_of(wanted)))))
+        if float(np.hypot(*(end_of(best) - end_of(wanted)))) < wanted.translation_m - DETOUR_GAIN_M:
+            return instead(best.name, f"around a team-mate {nearest:.1f} m away")
+    return instead(None, f"wait: a team-mate {nearest:.1f} m away is in the way")
