@@ -254,8 +254,7 @@ def test_position_diffusion_lets_a_nudged_ball_be_found_again() -> None:
 
 def test_a_team_mates_ball_seen_before_the_robot_missed_it_is_ignored() -> None:
     """A kicked ball is not where the robot's estimate put it: the robot forgets it (`missed_ball`).
-    A team-mate's older sighting of it there must not bring it back (in a two-robot episode the
-    attacker kicked again and again at a ball its team-mate had seen before the first kick)."""
+    A team-mate's older sighting of it there must not bring it back; a newer one does."""
     world = _world(RobotPose())
     world.predict(10.0)
     world.missed_ball(10.0)
