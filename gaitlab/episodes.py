@@ -18,10 +18,13 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 from gaitlab.errors import UsageError
 from gaitlab.executor import Executor, LocalExecutor, run_all
+
+if TYPE_CHECKING:
+    from gaitlab.team_episodes import TeamSummary
 
 DEFAULT_GAITS = (
     "step_forward",
@@ -141,6 +144,9 @@ class EpisodeSpec:
     """Random pushes that topple the robot (`runtime.sim.pushes`)."""
     getup_tables: dict[str, str] = field(default_factory=dict)
     """The get-up tables the runtime accepted, by name: with them a fall is got up from."""
+    mates_xy_yaw: tuple[tuple[float, float, float], ...] = ()
+    """The team-mates' starts in F (x, y [m], yaw [rad]): none for one robot; else a team episode in
+    one scene (`gaitlab.team_episodes`), the robot above being robot 0."""
 
 
 @dataclass(frozen=True)
@@ -192,6 +198,11 @@ class EpisodeSummary:
     def got_up(self) -> int:
         return sum(what == "player_may_continue" for _, what, _ in self.events)
 
+    team: TeamSummary | None = None
+    """A team episode's robots, roles, messages, contacts and falls (the fields above are robot 0's,
+    or summed over the robots: tables, kicks, decisions, frames, wall per part; detections and
+    tracking of all robots)."""
+
     def line(self) -> str:
         x, y, yaw = self.robot_xy_yaw
         bx, by = self.ball_xy_m
@@ -204,6 +215,7 @@ class EpisodeSummary:
                 if self.events
                 else ""
             )
+            + ("" if self.team is None else self.team.line())
         )
 
 
@@ -211,6 +223,10 @@ def run_episode(spec: EpisodeSpec) -> EpisodeSummary:
     """Run one episode (in this process, where MuJoCo renders headless unless MUJOCO_GL says otherwise;
     it must be set before mujoco is first imported) and summarize it."""
     os.environ.setdefault("MUJOCO_GL", "egl")
+    if spec.mates_xy_yaw:
+        from gaitlab.team_episodes import run_team_episode
+
+        return run_team_episode(spec)
     import numpy as np
 
     from runtime.robot.model import load_robot
@@ -303,12 +319,17 @@ def episode_specs(
     frame_rate_hz: float = 0.0,
     push: bool = False,
     getup_tables: dict[str, Path] | None = None,
+    robots: int = 1,
 ) -> list[EpisodeSpec]:
-    """`count` episodes from `runtime.sim.episode.random_starts(seed)`; the first is recorded if `record`."""
+    """`count` episodes from `runtime.sim.episode.random_starts(seed)`; the first is recorded if `record`.
+    With `robots` > 1 the team-mates start at seeded random places (`mate_starts`), the first robot
+    where it would start alone."""
     from runtime.sim.episode import random_starts
+    from runtime.sim.team_episode import mate_starts
     from runtime.soccer.field import load_field
 
-    starts = random_starts(load_field(field_name), count, seed)
+    field_description = load_field(field_name)
+    starts = random_starts(field_description, count, seed)
     return [
         EpisodeSpec(
             index,
@@ -325,6 +346,10 @@ def episode_specs(
             frame_rate_hz,
             push,
             {name: str(path) for name, path in (getup_tables or {}).items()},
+            tuple(
+                (mate.x_m, mate.y_m, mate.yaw_rad)
+                for mate in mate_starts(field_description, robot, ball, robots - 1, seed * 1000 + index)
+            ),
         )
         for index, (robot, ball) in enumerate(starts)
     ]

@@ -1,5 +1,5 @@
-"""Team play: which robot of the team goes to the ball and which covers (the kinematic team episode
-plays it; no MuJoCo episode plays two robots yet).
+"""Team play: which robot of the team goes to the ball and which covers, and how they keep out of each
+other's way (played by the kinematic team episode and the MuJoCo team episode).
 
 Every robot decides alone, from its own estimates and its team-mates' latest messages
 (`runtime.soccer.team_message`): all of them run `assign_roles` on the same data (the poses and the
@@ -11,21 +11,33 @@ to face the goal: |turn| / turn speed + distance / walk speed + |turn| / turn sp
 its role unless another robot is faster by `hysteresis_s`, so that two robots at about the same time
 do not swap roles at every message; equal times go to the lower robot id.
 
+Giving way (`give_way`): the strategy knows nothing of team-mates, so a table it picks may walk the
+robot into one (in MuJoCo two robots that meet trip each other up). A table that, walked at a constant
+rate along its straight way from the robot's pose to where it ends, brings the robot within
+`clearance_m` of a team-mate, standing or moving on for a second at the velocity its last two messages
+show (where the mate last said it was, standing, when it has been silent: a silent mate may lie where
+it fell), coming closer, is not played:
+the robot that yields (the defender to the attacker; between equal roles the higher robot id) steps
+away from the mate instead (the table that leaves it farthest from it), and also steps away whenever
+a mate with the right of way comes within `YIELD_DISTANCE_M`; the other takes the clear table that
+brings it nearest where its table would have (a way around), or, if none gets it nearer, waits a moment
+with its head where the strategy pointed it (the one that yields clears the way).
+
 Frames and units: field frame F (`runtime.soccer.field`); lengths [m], angles [rad], times [s].
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from runtime.errors import ConfigurationError
 from runtime.maths.angles import wrap_angle
 from runtime.soccer.field import RobotPose
-from runtime.soccer.strategy import Primitive
+from runtime.soccer.strategy import Decision, Primitive, compose
 from runtime.soccer.team_message import Role
 from runtime.soccer.world_model import WorldModel
 
@@ -119,3 +131,128 @@ def team_roles(
         message = mate.message
         poses[message.robot_id] = RobotPose(message.x_m, message.y_m, message.yaw_rad)
     return assign_roles(poses, ball.position_m, goal_m, attacker, parameters)
+
+
+GIVE_WAY_CLEARANCE_M = 0.8
+"""Closest a table may bring R to a team-mate's R [m]: two TULips facing each other touch feet at
+0.2 m; the margin covers the estimates' errors and the mate's own step meanwhile."""
+DETOUR_GAIN_M = 0.03
+"""A table around a team-mate is taken only if it brings R at least this much nearer where the blocked
+table would have left it [m]."""
+MATE_MOTION_HORIZON_S = 1.0
+"""A team-mate is taken to go on at its velocity for this long, then to stand [s]."""
+YIELD_DISTANCE_M = 1.2
+"""A robot that yields steps away from a team-mate of priority that comes this close [m]."""
+
+
+@dataclass(frozen=True)
+class Mate:
+    """A team-mate as its messages put it: robot id, (x, y) in F now [m], role, and its velocity in F
+    from its last two messages [m/s] (zero when unknown or silent)."""
+
+    robot_id: int
+    xy_m: np.ndarray
+    role: Role
+    velocity_m_s: np.ndarray = field(default_factory=lambda: np.zeros(2))
+
+    def has_way_over(self, robot_id: int, role: Role) -> bool:
+        """Whether this mate has the right of way over robot `robot_id` playing `role`: the attacker
+        over the others, else the lower robot id."""
+        attacks, mine = self.role is Role.ATTACKER, role is Role.ATTACKER
+        return (attacks and not mine) or (attacks == mine and self.robot_id < robot_id)
+
+
+def closest_approach_m(pose: RobotPose, primitive: Primitive, mate: Mate) -> tuple[float, float]:
+    """(distance now, closest distance while the table plays) between R, moving at a constant rate along
+    the table's straight way from `pose` to where it ends, and the team-mate: the nearer of the mate
+    standing and the mate going on at its velocity for `MATE_MOTION_HORIZON_S`, then standing (a
+    velocity from two messages is only as good as the two estimates) [m]."""
+    start = np.array([pose.x_m, pose.y_m])
+    end_pose = compose(pose, primitive.dx_m, primitive.dy_m, primitive.dyaw_rad)
+    duration = max(primitive.duration_s, 1e-9)
+    own_velocity = (np.array([end_pose.x_m, end_pose.y_m]) - start) / duration
+    offset = start - np.asarray(mate.xy_m, dtype=float)[:2]
+    closest = _closest(offset, own_velocity, duration)
+    horizon = min(duration, MATE_MOTION_HORIZON_S)
+    moving = _closest(offset, own_velocity - mate.velocity_m_s, horizon)
+    after = offset + horizon * (own_velocity - mate.velocity_m_s)
+    standing_after = _closest(after, own_velocity, duration - horizon)
+    return float(np.hypot(*offset)), min(closest, moving, standing_after)
+
+
+def _closest(offset: np.ndarray, velocity: np.ndarray, duration: float) -> float:
+    """min over t in [0, duration] of |offset + t velocity| [m]."""
+    speed2 = float(velocity @ velocity)
+    when = 0.0 if speed2 == 0.0 else float(np.clip(-(offset @ velocity) / speed2, 0.0, duration))
+    return float(np.hypot(*(offset + when * velocity)))
+
+
+def in_the_way(pose: RobotPose, primitive: Primitive, mates: Sequence[Mate], clearance_m: float) -> bool:
+    """Whether `primitive` from `pose` brings R within `clearance_m` of a team-mate, closer than now."""
+    for mate in mates:
+        now, closest = closest_approach_m(pose, primitive, mate)
+        if closest < clearance_m and closest < now - 1e-6:
+            return True
+    return False
+
+
+def give_way(
+    decision: Decision,
+    pose: RobotPose,
+    robot_id: int,
+    role: Role,
+    primitives: Sequence[Primitive],
+    mates: Sequence[Mate],
+    allowed: Callable[[Primitive], bool] = lambda _: True,
+    clearance_m: float = GIVE_WAY_CLEARANCE_M,
+) -> Decision:
+    """`decision` of robot `robot_id` at `pose` (module docstring), or instead: a step away from the
+    team-mates (the `allowed` table, clear of them, that leaves it farthest from the nearest) when a
+    mate with the right of way is within `YIELD_DISTANCE_M` or the table walks into a mate and this
+    robot yields to someone; else, when its table walks into a mate, the clear table that brings it
+    nearest where that table would have (if nearer by `DETOUR_GAIN_M` than now: a way around), or a
+    moment's wait."""
+    if not mates:
+        return decision
+    nearest = min(float(np.hypot(m.xy_m[0] - pose.x_m, m.xy_m[1] - pose.y_m)) for m in mates)
+    yields = any(mate.has_way_over(robot_id, role) for mate in mates)
+    pressed = any(
+        mate.has_way_over(robot_id, role)
+        and np.hypot(mate.xy_m[0] - pose.x_m, mate.xy_m[1] - pose.y_m) < YIELD_DISTANCE_M
+        for mate in mates
+    )
+    blocked = decision.table is not None and in_the_way(
+        pose, next(p for p in primitives if p.name == decision.table), mates, clearance_m
+    )
+    if not blocked and not pressed:
+        return decision
+
+    def instead(table: str | None, reason: str) -> Decision:
+        return Decision(table, decision.state, reason, decision.head_yaw_rad, decision.head_pitch_rad)
+
+    def end_of(primitive: Primitive) -> np.ndarray:
+        end = compose(pose, primitive.dx_m, primitive.dy_m, primitive.dyaw_rad)
+        return np.array([end.x_m, end.y_m])
+
+    def nearest_after(primitive: Primitive) -> float:
+        return min(float(np.hypot(*(end_of(primitive) - m.xy_m))) for m in mates)
+
+    clear = [
+        p
+        for p in primitives
+        if p.kick_foot is None
+        and p.translation_m > 0.0
+        and allowed(p)
+        and not in_the_way(pose, p, mates, clearance_m)
+    ]
+    away = [p for p in clear if nearest_after(p) > nearest]
+    if yields and away:
+        return instead(max(away, key=nearest_after).name, f"give way to a team-mate {nearest:.1f} m away")
+    if not blocked:
+        return decision
+    wanted = next(p for p in primitives if p.name == decision.table)
+    if clear:
+        best = min(clear, key=lambda p: float(np.hypot(*(end_of(p) - end_of(wanted)))))
+        if float(np.hypot(*(end_of(best) - end_of(wanted)))) < wanted.translation_m - DETOUR_GAIN_M:
+            return instead(best.name, f"around a team-mate {nearest:.1f} m away")
+    return instead(None, f"wait: a team-mate {nearest:.1f} m away is in the way")

@@ -1,5 +1,6 @@
-"""Team roles (runtime/soccer/team_play.py): the time-to-ball estimate against closed forms, and the
-role choice against a brute-force minimum with its hysteresis."""
+"""Team roles (runtime/soccer/team_play.py): the time-to-ball estimate against closed forms, the
+role choice against a brute-force minimum with its hysteresis, and giving way (the closest approach
+against a dense sampling of the way)."""
 
 from __future__ import annotations
 
@@ -11,8 +12,19 @@ import pytest
 
 from runtime.soccer.field import RobotPose, load_field
 from runtime.soccer.localization import ParticleFilter
+from runtime.soccer.strategy import Decision, Primitive, State, compose
+from runtime.soccer.team_link import TeamLink
 from runtime.soccer.team_message import Role, TeamReceiver, TeamSender
-from runtime.soccer.team_play import TeamPlayParameters, assign_roles, team_roles, time_to_ball_s
+from runtime.soccer.team_play import (
+    MATE_MOTION_HORIZON_S,
+    Mate,
+    TeamPlayParameters,
+    assign_roles,
+    closest_approach_m,
+    give_way,
+    team_roles,
+    time_to_ball_s,
+)
 from runtime.soccer.world_model import WorldModel
 
 GOAL = np.array([4.8, 0.0])
@@ -99,3 +111,104 @@ def test_two_robots_agree_on_their_roles_over_udp() -> None:
     assert roles[1] == roles[2] == {1: Role.ATTACKER, 2: Role.DEFENDER}, roles
     ball = np.array([-1.0, 0.5])
     assert time_to_ball_s(poses[1], ball, GOAL, P) < time_to_ball_s(poses[2], ball, GOAL, P)
+
+
+WALKS = [
+    Primitive("walk_forward", 1.0, 0.0, 0.0, 3.65),
+    Primitive("step_forward", 0.1, 0.0, 0.0, 1.0),
+    Primitive("step_backward", -0.06, 0.0, 0.0, 1.0),
+    Primitive("side_step_left", 0.0, 0.2, 0.0, 2.0),
+    Primitive("side_step_right", 0.0, -0.2, 0.0, 2.0),
+    Primitive("turn_left", 0.0, 0.0, math.pi / 2, 3.0),
+    Primitive("kick_right", 0.05, 0.0, 0.0, 4.6, "right"),
+]
+BY_NAME = {p.name: p for p in WALKS}
+
+
+def test_closest_approach_against_a_dense_sampling() -> None:
+    rng = np.random.default_rng(3)
+    for trial in range(200):
+        pose = RobotPose(*rng.uniform(-3, 3, 2), rng.uniform(-math.pi, math.pi))
+        walk = Primitive("w", *rng.uniform(-1, 1, 2), rng.uniform(-1, 1), rng.uniform(0.5, 4.0))
+        velocity = np.zeros(2) if trial % 2 else rng.uniform(-0.3, 0.3, 2)
+        mate = Mate(1, rng.uniform(-3, 3, 2), Role.DEFENDER, velocity)
+        end = compose(pose, walk.dx_m, walk.dy_m, walk.dyaw_rad)
+        start = np.array([pose.x_m, pose.y_m])
+        t = np.linspace(0.0, walk.duration_s, 20001)[:, None]
+        robot = start + t / walk.duration_s * (np.array([end.x_m, end.y_m]) - start)
+        moving = mate.xy_m + np.minimum(t, MATE_MOTION_HORIZON_S) * velocity  # then standing
+        now, closest = closest_approach_m(pose, walk, mate)
+        assert now == pytest.approx(float(np.hypot(*(mate.xy_m - start))), abs=1e-12)
+        brute = min(np.min(np.hypot(*(robot - way).T)) for way in (moving, mate.xy_m + 0.0 * t))
+        assert closest == pytest.approx(float(brute), abs=1e-4)
+
+
+def test_who_gives_way_to_whom() -> None:
+    pose = RobotPose(0.0, 0.0, 0.0)
+    walk = Decision("walk_forward", State.APPROACH, "approach", 0.1, 0.4)
+    ahead_defender = [Mate(1, np.array([0.9, 0.1]), Role.DEFENDER)]
+    ahead_attacker = [Mate(1, np.array([0.9, 0.1]), Role.ATTACKER)]
+    far = [Mate(1, np.array([3.0, 2.0]), Role.ATTACKER)]
+    # nobody near, or the table moves away from the mate: unchanged
+    assert give_way(walk, pose, 0, Role.ATTACKER, WALKS, far) is walk
+    assert give_way(walk, pose, 0, Role.ATTACKER, WALKS, []) is walk
+    behind = [Mate(1, np.array([-0.5, 0.0]), Role.DEFENDER)]
+    assert give_way(walk, pose, 0, Role.ATTACKER, WALKS, behind) is walk
+    # the attacker walking into the defender goes as near as the clearance lets it (0.81 m after the
+    # short step), a way around that gets it nearer where the walk would have; with the defender
+    # right in front no table gets it nearer: it waits, head where the strategy pointed it
+    nearer = give_way(walk, pose, 0, Role.ATTACKER, WALKS, ahead_defender)
+    assert nearer.table == "step_forward" and nearer.reason.startswith("around")
+    in_front = [Mate(1, np.array([0.5, 0.0]), Role.DEFENDER)]
+    waits = give_way(walk, pose, 0, Role.ATTACKER, WALKS, in_front)
+    assert waits.table is None and (waits.head_yaw_rad, waits.head_pitch_rad) == (0.1, 0.4)
+    # the defender walking into the attacker steps away: the clear table that ends farthest from it
+    steps = give_way(walk, pose, 1, Role.DEFENDER, WALKS, ahead_attacker)
+    assert steps.table == "step_backward" and steps.state is State.APPROACH  # 0.97 m from it after
+    # ... unless no allowed step gets it farther from the mate (the left side step ends as far): it waits
+    stuck = give_way(walk, pose, 1, Role.DEFENDER, WALKS, ahead_attacker, allowed=lambda p: p.dy_m > 0)
+    assert stuck.table is None
+    none = give_way(walk, pose, 1, Role.DEFENDER, WALKS, ahead_attacker, allowed=lambda p: False)
+    assert none.table is None
+    # a defender standing in place steps away when the attacker comes within the yield distance
+    still = Decision(None, State.DEFEND, "in place", 0.0, 0.3)
+    assert give_way(still, pose, 1, Role.DEFENDER, WALKS, ahead_attacker).table == "step_backward"
+    assert give_way(still, pose, 1, Role.DEFENDER, WALKS, far) is still
+    # two attackers (roles not agreed yet): the higher robot id yields
+    first = [Mate(0, np.array([0.9, 0.1]), Role.ATTACKER)]
+    assert give_way(walk, pose, 1, Role.ATTACKER, WALKS, first).table == "step_backward"
+    assert (
+        give_way(walk, pose, 0, Role.ATTACKER, WALKS, [Mate(1, np.array([0.5, 0.0]), Role.ATTACKER)]).table
+        is None
+    )
+
+
+def test_a_team_link_hears_where_its_mate_is_and_how_fast_it_walks() -> None:
+    """Robot 0 sends two messages over loopback UDP, 0.5 s apart, the second with the pose its table
+    has moved it to; robot 1 reads both and sees the mate there, moving at their difference over 0.5 s;
+    once robot 0 has been silent for the team timeout it counts as standing where it last was."""
+    worlds = [_world(RobotPose(0.0, 0.0, 0.0)), _world(RobotPose(2.0, 1.0, 0.0))]
+    links = [TeamLink(index, world, GOAL, P) for index, world in enumerate(worlds)]
+    try:
+        links[0].connect([links[1].port])
+        links[1].connect([links[0].port])
+        links[0].send(0.0)
+        moved = RobotPose(0.1, 0.05, 0.2)
+        links[0].send(0.5, moved)
+        deadline = time.monotonic() + 2.0
+        while links[1].received < 2 and time.monotonic() < deadline:
+            links[1].take_role(0.6)
+            time.sleep(0.005)
+        worlds[1].time_s = 0.6
+        (mate,) = links[1].mates()
+        assert mate.robot_id == 0 and links[1].received == 2
+        np.testing.assert_allclose(mate.xy_m, [0.1, 0.05], atol=1e-6)  # float32 on the wire
+        first = links[0].sent[0][1]  # the pose estimate, a few mm off the start
+        expected = (np.array([0.1, 0.05]) - [first.x_m, first.y_m]) / 0.5
+        np.testing.assert_allclose(mate.velocity_m_s, expected, atol=1e-5)
+        assert [message.timestamp_s for _, message in links[0].sent] == [0.0, 0.5]
+        worlds[1].time_s = 0.6 + worlds[1].team_timeout_s + 0.1
+        np.testing.assert_array_equal(links[1].mates()[0].velocity_m_s, [0.0, 0.0])
+    finally:
+        for link in links:
+            link.close()
