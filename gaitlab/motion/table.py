@@ -20,7 +20,7 @@ import numpy as np
 from gaitlab import __version__, strict_json
 from gaitlab.checks.result import GaitReport
 from gaitlab.motion.checks import MotionAnalysis
-from gaitlab.motion.contact_dynamics import contact_torques
+from gaitlab.motion.contact_dynamics import ContactTorques, contact_torques
 from gaitlab.motion.load import Motion, foot_links
 from gaitlab.motion.sample import sample_motion
 from gaitlab.phases.load import _robot
@@ -57,12 +57,16 @@ def _kinematics(analysis: MotionAnalysis) -> tuple[np.ndarray, np.ndarray]:
     return com, soles
 
 
-def build_motion_table(analysis: MotionAnalysis, report: GaitReport) -> JointTable:
-    """The joint table of an analysed, checked keyframe motion."""
+def build_motion_table(
+    analysis: MotionAnalysis, report: GaitReport, static: ContactTorques | None = None
+) -> JointTable:
+    """The joint table of an analysed, checked keyframe motion; `static` (the contact torques at rest,
+    `tau_gravity_Nm`) is solved unless given."""
     motion, robot, samples, contact = analysis.motion, analysis.robot, analysis.samples, analysis.contact
-    static = contact_torques(
-        robot, motion, replace(samples, qd_rad_s=0 * samples.qd_rad_s, qdd_rad_s2=0 * samples.qdd_rad_s2)
-    )
+    if static is None:
+        static = contact_torques(
+            robot, motion, replace(samples, qd_rad_s=0 * samples.qd_rad_s, qdd_rad_s2=0 * samples.qdd_rad_s2)
+        )
     feet = foot_links(robot)
     declared = np.array(
         [[link in motion.keyframes[s].contacts for link in feet] for s in samples.segment_index]

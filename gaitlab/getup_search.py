@@ -1,0 +1,331 @@
+"""Search a momentum get-up in MuJoCo (`gaitlab getup-search`, docs/getup.md): a keyframe motion with a
+few parameters (joint angles of its keyframes, segment durations) is written as a keyframe file,
+analysed, checked and exported like any other, then played from lying poses through the on-board
+sequence (`runtime.sim.getup_run.get_up`); a cross-entropy search in numpy minimises the cost
+(not standing at the end, the time it took, the largest torque asked over a motor limit)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from typing import TYPE_CHECKING
+
+from runtime.errors import InputError
+
+if TYPE_CHECKING:
+    from gaitlab.motion.checks import MotionAnalysis
+    from gaitlab.motion.load import Motion
+    from runtime.robot.model import Robot
+    from runtime.sim.getup_run import GetUpRun
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One searched number: `keyframe` index, what it sets (`duration_s`, `torso_pitch` [deg] of the
+    planned torso orientation, or a symmetric joint [deg]), range."""
+
+    keyframe: int
+    what: str
+    low: float
+    high: float
+
+
+@dataclass(frozen=True)
+class Template:
+    """A keyframe motion with holes: `keyframes` (dicts as in a keyframe file), `parameters` fill them."""
+
+    name: str
+    starts_from: str
+    start: str
+    """`runtime.sim.getup_run.LyingStart` name the trials lay the robot down in."""
+    keyframes: tuple[dict, ...]
+    parameters: tuple[Parameter, ...]
+
+    def middle(self) -> np.ndarray:
+        return np.array([(p.low + p.high) / 2 for p in self.parameters])
+
+    def spread(self) -> np.ndarray:
+        return np.array([(p.high - p.low) / 4 for p in self.parameters])
+
+    def clip(self, x: np.ndarray) -> np.ndarray:
+        return np.clip(x, [p.low for p in self.parameters], [p.high for p in self.parameters])
+
+
+FACE_UP = Template(
+    name="getup_face_up",
+    starts_from="face_up",
+    start="FACE_UP",
+    keyframes=(
+        {"name": "lying", "torso_rpy_deg": [0, -90, 0], "contacts": ["torso", "left_foot", "right_foot"]},
+        {
+            "name": "arms up",
+            "symmetric_deg": {"shoulder_pitch": -120},
+            "contacts": ["torso", "left_foot", "right_foot"],
+        },
+        {
+            "name": "swing and sit up",
+            "symmetric_deg": {"hip_pitch": -90, "knee": 0, "ankle_pitch": 0},
+            "torso_rpy_deg": [0, 0, 0],
+            "contacts": ["left_thigh", "right_thigh", "left_shank", "right_shank", "left_foot", "right_foot"],
+        },
+        {
+            "name": "fold and throw forward",
+            "symmetric_deg": {"hip_pitch": -100, "knee": 129, "ankle_pitch": -60},
+            "torso_rpy_deg": [0, 30, 0],
+            "contacts": ["left_foot", "right_foot"],
+            "tips": True,
+        },
+        {
+            "name": "standing",
+            "symmetric_deg": {"hip_pitch": -15, "knee": 30, "ankle_pitch": -15, "shoulder_pitch": 0},
+            "torso_rpy_deg": [0, 0, 0],
+            "contacts": ["left_foot", "right_foot"],
+        },
+    ),
+    parameters=(
+        Parameter(1, "duration_s", 0.4, 1.5),
+        Parameter(1, "shoulder_pitch", -120, -60),
+        Parameter(2, "duration_s", 0.3, 1.5),
+        Parameter(2, "shoulder_pitch", -120, 30),
+        Parameter(2, "hip_pitch", -100, -60),
+        Parameter(2, "torso_pitch", -60, 20),
+        Parameter(3, "duration_s", 0.15, 0.8),
+        Parameter(3, "shoulder_pitch", -120, 90),
+        Parameter(3, "hip_pitch", -100, -60),
+        Parameter(3, "knee", 60, 129),
+        Parameter(3, "ankle_pitch", -60, -10),
+        Parameter(3, "torso_pitch", 0, 60),
+        Parameter(4, "duration_s", 0.6, 2.5),
+    ),
+)
+
+FACE_DOWN = Template(
+    name="getup_face_down",
+    starts_from="face_down",
+    start="FACE_DOWN",
+    keyframes=(
+        {"name": "lying", "torso_rpy_deg": [0, 91, 0], "contacts": ["torso", "left_foot", "right_foot"]},
+        {
+            "name": "knees under",
+            "symmetric_deg": {"hip_pitch": -100, "knee": 129, "ankle_pitch": 30},
+            "torso_rpy_deg": [0, 110, 0],
+            "contacts": ["torso", "head", "left_thigh", "right_thigh", "left_shank", "right_shank"],
+        },
+        {
+            "name": "rock back onto the feet",
+            "symmetric_deg": {"hip_pitch": -100, "knee": 129, "ankle_pitch": -60},
+            "torso_rpy_deg": [0, 40, 0],
+            "contacts": ["left_foot", "right_foot"],
+            "tips": True,
+        },
+        {
+            "name": "standing",
+            "symmetric_deg": {"hip_pitch": -15, "knee": 30, "ankle_pitch": -15, "shoulder_pitch": 0},
+            "torso_rpy_deg": [0, 0, 0],
+            "contacts": ["left_foot", "right_foot"],
+        },
+    ),
+    parameters=(
+        Parameter(1, "duration_s", 0.6, 2.0),
+        Parameter(1, "shoulder_pitch", -120, 120),
+        Parameter(1, "hip_pitch", -100, -60),
+        Parameter(1, "knee", 80, 129),
+        Parameter(1, "ankle_pitch", -60, 45),
+        Parameter(1, "torso_pitch", 70, 140),
+        Parameter(2, "duration_s", 0.2, 1.2),
+        Parameter(2, "shoulder_pitch", -120, 120),
+        Parameter(2, "hip_pitch", -100, -40),
+        Parameter(2, "knee", 60, 129),
+        Parameter(2, "ankle_pitch", -60, 0),
+        Parameter(2, "torso_pitch", 0, 90),
+        Parameter(3, "duration_s", 0.6, 2.5),
+    ),
+)
+
+TEMPLATES = {"face_up": FACE_UP, "face_down": FACE_DOWN}
+
+
+SPEED_SHARE = 0.98
+"""Segments last at least long enough that the eq. (2) profile's peak speed, 2 Δq / T, stays within this
+share of every joint's speed limit."""
+
+
+def keyframe_yaml(template: Template, x: np.ndarray) -> str:
+    """The keyframe file of `template` filled with parameters `x` (YAML text; JSON is YAML), each segment
+    lengthened where its joints would exceed `SPEED_SHARE` of their speed limits."""
+    from gaitlab.motion.load import load_motion
+
+    text = _filled(template, x, {})
+    motion = load_motion(Path(f"{template.name}.yaml"), text.encode())
+    speeds = np.array(_robot_of(motion.robot_name).limits.velocity_rad_s)
+    longer = {}
+    for k in range(1, len(motion.keyframes)):
+        move = np.abs(motion.keyframes[k].q_rad - motion.keyframes[k - 1].q_rad)
+        shortest = float(np.max(2 * move / (SPEED_SHARE * speeds)))
+        if motion.keyframes[k].duration_s < shortest:
+            longer[k] = math.ceil(shortest * 1000) / 1000
+    return _filled(template, x, longer) if longer else text
+
+
+def _robot_of(name: str) -> Robot:
+    from gaitlab.phases.load import _robot
+
+    return _robot(name)
+
+
+def _filled(template: Template, x: np.ndarray, durations_s: dict[int, float]) -> str:
+    """`template` filled with `x`, the segments in `durations_s` (keyframe index → [s]) set to those."""
+    import json
+
+    frames = [json.loads(json.dumps(frame)) for frame in template.keyframes]
+    for frame in frames[1:]:
+        frame.setdefault("duration_s", 1.0)
+    for parameter, value in zip(template.parameters, x, strict=True):
+        frame = frames[parameter.keyframe]
+        if parameter.what == "duration_s":
+            frame["duration_s"] = round(float(value), 3)
+        elif parameter.what == "torso_pitch":
+            frame["torso_rpy_deg"] = [0, round(float(value), 1), 0]
+        else:
+            frame.setdefault("symmetric_deg", {})[parameter.what] = round(float(value), 2)
+    for k, duration in durations_s.items():
+        frames[k]["duration_s"] = duration
+    document = {
+        "robot": "tulip",
+        "motion": "keyframes",
+        "name": template.name,
+        "description": f"Get up from lying {template.starts_from.replace('_', ' ')} "
+        "(generated by gaitlab getup-search).",
+        "starts_from": template.starts_from,
+        "keyframes": frames,
+    }
+    return json.dumps(document, indent=1)
+
+
+ASKED_WEIGHT = 0.05
+"""Cost of each motor limit the PD + feed-forward asks beyond 1 (the guard saturates what is sent)."""
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """What one parameter vector did: cost and the figures it is made of."""
+
+    cost: float
+    stood: int
+    trials: int
+    time_s: float
+    torque_asked_ratio: float
+    why: str
+
+
+def evaluate(
+    template: Template, x: np.ndarray, seeds: list[int], time_limit_s: float, feedforward: bool = True
+) -> Evaluation:
+    """Export `template` at `x` and run one get-up trial per seed from `template.start`; cost: per
+    trial 10 if it did not stand (plus its final tilt / π) else its time / `time_limit_s`, plus the
+    largest torque asked above 1 of a motor limit times `ASKED_WEIGHT`; 100 when the runtime refuses the table. Without
+    `feedforward` the table carries no torques (PD alone; 20 times faster to build: the search's)."""
+    from gaitlab.motion.checks import motion_checks
+    from gaitlab.motion.load import load_motion
+    from gaitlab.motion.table import analyse_motion, build_motion_table
+    from runtime.getup import GetUp
+    from runtime.player import Player
+    from runtime.sim.getup_run import LyingStart, get_up, lay_down
+    from runtime.sim.mujoco_backend import MujocoSim
+    from runtime.table_validation import validate_table
+
+    source = Path(f"{template.name}.yaml")
+    try:
+        text = keyframe_yaml(template, x).encode()
+        motion = load_motion(source, text)
+        analysis = analyse_motion(motion) if feedforward else _without_contacts(motion)
+        table = build_motion_table(analysis, motion_checks(analysis), None if feedforward else analysis.contact)
+        robot = analysis.robot
+        validate_table(table, robot, source, robot.control_period_s)
+    except InputError as error:
+        return Evaluation(100.0, 0, len(seeds), math.nan, math.nan, str(error).splitlines()[0][:120])
+    cost, stood, times, asked, why = 0.0, 0, [], 0.0, ""
+    for seed in seeds:
+        sim = MujocoSim(robot)
+        player = Player(robot, sim)
+        state = lay_down(sim, LyingStart[template.start], np.random.default_rng(seed))
+        sequence = GetUp(max_failures=1)
+        sequence.fell(state.time_s, "laid down")
+        run = get_up(sim, player, {template.name: table}, state, sequence, time_limit_s)
+        asked = max(asked, run.torque_asked_peak_ratio)
+        if run.stood and run.time_to_stand_s is not None:
+            stood += 1
+            times.append(run.time_to_stand_s)
+            cost += run.time_to_stand_s / time_limit_s
+        else:
+            cost += 10.0 + run.final_tilt_rad / math.pi + 1.0 - _progress(run, float(table.metadata["duration_s"]))
+            failed = [e for e in run.events if e.what == "get_up_failed"]
+            why = failed[-1].detail if failed else run.why
+    cost += ASKED_WEIGHT * max(asked - 1.0, 0.0)
+    return Evaluation(cost, stood, len(seeds), float(np.mean(times)) if times else math.nan, asked, why)
+
+
+def _without_contacts(motion: Motion) -> MotionAnalysis:
+    """`motion` sampled at its robot's control rate with zero contact torques and forces (PD alone)."""
+    from gaitlab.motion.checks import MotionAnalysis
+    from gaitlab.motion.contact_dynamics import ContactTorques
+    from gaitlab.motion.sample import sample_motion
+
+    robot = _robot_of(motion.robot_name)
+    samples = sample_motion(motion, 1.0 / robot.control_period_s)
+    n = len(samples.time_s)
+    zero = ContactTorques(
+        tau_Nm=np.zeros((n, robot.nq)),
+        force_feet_in_world_N=np.zeros((n, 2, 3)),
+        cop_feet_in_world_m=np.zeros((n, 2, 3)),
+        total_force_N=np.zeros(n),
+        residual=np.zeros((n, 6)),
+        points=[((), np.zeros((0, 3)), np.zeros((0, 3)))] * n,
+        contact_gap_m=np.zeros(n),
+        below_ground_m=np.zeros(n),
+    )
+    return MotionAnalysis(motion, robot, samples, zero)
+
+
+def _progress(run: GetUpRun, duration_s: float) -> float:
+    """How far into the get-up table [0, 1] the run came before it failed."""
+    from runtime.sim.getup_run import GET_UP_RAMP_S
+
+    started = [e.time_s for e in run.events if e.what == "getting_up"]
+    ended = [e.time_s for e in run.events if e.what == "get_up_failed"]
+    if not started or not ended:
+        return 0.0
+    return min(max((ended[-1] - started[-1] - GET_UP_RAMP_S) / duration_s, 0.0), 1.0)
+
+
+def cross_entropy(
+    template: Template,
+    cost: Callable[[np.ndarray], Evaluation],
+    rounds: int,
+    population: int,
+    elite: int,
+    rng: np.random.Generator,
+    report: Callable[[int, np.ndarray, Evaluation], None],
+) -> tuple[np.ndarray, Evaluation]:
+    """Cross-entropy search: sample `population` around the mean, refit mean and spread to the best
+    `elite`; returns the best parameters seen and their evaluation."""
+    mean, spread = template.middle(), template.spread()
+    best_x, best = mean, cost(mean)
+    report(0, mean, best)
+    for r in range(1, rounds + 1):
+        xs = [template.clip(mean + spread * rng.standard_normal(len(mean))) for _ in range(population)]
+        found = [cost(x) for x in xs]
+        for x, e in zip(xs, found, strict=True):
+            report(r, x, e)
+            if e.cost < best.cost:
+                best_x, best = x, e
+        order = np.argsort([e.cost for e in found])[:elite]
+        chosen = np.array([xs[i] for i in order])
+        mean = chosen.mean(axis=0)
+        spread = np.maximum(chosen.std(axis=0), 0.05 * template.spread())
+    return best_x, best
