@@ -93,6 +93,8 @@ FACE_UP = Template(
         Parameter(2, "duration_s", 0.3, 1.5),
         Parameter(2, "shoulder_pitch", -120, 30),
         Parameter(2, "hip_pitch", -100, -60),
+        Parameter(2, "knee", 0, 129),
+        Parameter(2, "ankle_pitch", -60, 30),
         Parameter(2, "torso_pitch", -60, 20),
         Parameter(3, "duration_s", 0.15, 0.8),
         Parameter(3, "shoulder_pitch", -120, 90),
@@ -244,7 +246,9 @@ def evaluate(
         text = keyframe_yaml(template, x).encode()
         motion = load_motion(source, text)
         analysis = analyse_motion(motion) if feedforward else _without_contacts(motion)
-        table = build_motion_table(analysis, motion_checks(analysis), None if feedforward else analysis.contact)
+        table = build_motion_table(
+            analysis, motion_checks(analysis), None if feedforward else analysis.contact
+        )
         robot = analysis.robot
         validate_table(table, robot, source, robot.control_period_s)
     except InputError as error:
@@ -263,7 +267,12 @@ def evaluate(
             times.append(run.time_to_stand_s)
             cost += run.time_to_stand_s / time_limit_s
         else:
-            cost += 10.0 + run.final_tilt_rad / math.pi + 1.0 - _progress(run, float(table.metadata["duration_s"]))
+            cost += (
+                10.0
+                + run.final_tilt_rad / math.pi
+                + 1.0
+                - _progress(run, float(table.metadata["duration_s"]))
+            )
             failed = [e for e in run.events if e.what == "get_up_failed"]
             why = failed[-1].detail if failed else run.why
     cost += ASKED_WEIGHT * max(asked - 1.0, 0.0)
@@ -303,6 +312,10 @@ def _progress(run: GetUpRun, duration_s: float) -> float:
     return min(max((ended[-1] - started[-1] - GET_UP_RAMP_S) / duration_s, 0.0), 1.0)
 
 
+SMOOTHING = 0.5
+"""Share of the elite's spread in the next round's; the rest is the previous round's."""
+
+
 def cross_entropy(
     template: Template,
     cost: Callable[[np.ndarray], Evaluation],
@@ -313,7 +326,7 @@ def cross_entropy(
     report: Callable[[int, np.ndarray, Evaluation], None],
 ) -> tuple[np.ndarray, Evaluation]:
     """Cross-entropy search: sample `population` around the mean, refit mean and spread to the best
-    `elite`; returns the best parameters seen and their evaluation."""
+    `elite` (the spread smoothed by `SMOOTHING` against its collapse); returns the best parameters seen and their evaluation."""
     mean, spread = template.middle(), template.spread()
     best_x, best = mean, cost(mean)
     report(0, mean, best)
@@ -327,5 +340,7 @@ def cross_entropy(
         order = np.argsort([e.cost for e in found])[:elite]
         chosen = np.array([xs[i] for i in order])
         mean = chosen.mean(axis=0)
-        spread = np.maximum(chosen.std(axis=0), 0.05 * template.spread())
+        spread = np.maximum(
+            SMOOTHING * chosen.std(axis=0) + (1 - SMOOTHING) * spread, 0.05 * template.spread()
+        )
     return best_x, best

@@ -14,7 +14,9 @@ def register(commands: Subcommands) -> None:
     search = commands.add_parser(
         "getup-search", help="cross-entropy search of a get-up keyframe motion in MuJoCo; writes the best"
     )
-    search.add_argument("--motion", choices=["face_up", "face_down"], default="face_up", help="which template")
+    search.add_argument(
+        "--motion", choices=["face_up", "face_down"], default="face_up", help="which template"
+    )
     search.add_argument("--out", type=Path, required=True, help="keyframe file to write (.yaml)")
     search.add_argument("--rounds", type=int, default=8, help="search rounds (default: 8)")
     search.add_argument("--population", type=int, default=8, help="samples per round (default: 8)")
@@ -40,8 +42,11 @@ def run(args: argparse.Namespace) -> int:
 
     def report(round_index: int, x: np.ndarray, e: Evaluation) -> None:
         values = " ".join(f"{v:.3g}" for v in x)
-        print(f"round {round_index:2d} cost {e.cost:7.3f} stood {e.stood}/{e.trials} "
-              f"τ asked {e.torque_asked_ratio:5.2f} [{values}] {e.why}", flush=True)
+        print(
+            f"round {round_index:2d} cost {e.cost:7.3f} stood {e.stood}/{e.trials} "
+            f"τ asked {e.torque_asked_ratio:5.2f} [{values}] {e.why}",
+            flush=True,
+        )
 
     best_x, best = cross_entropy(
         template, cost, args.rounds, args.population, args.elite, np.random.default_rng(args.seed), report
