@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from gaitlab.cli import main
 from gaitlab.getup_search import SPEED_SHARE, TEMPLATES, Evaluation, Template, cross_entropy, keyframe_yaml
 from gaitlab.motion.load import load_motion
 from gaitlab.motion.sample import sample_motion
@@ -65,3 +66,13 @@ def test_template_ranges_are_within_the_joint_limits() -> None:
             index = robot.joint_names.index(f"left_{parameter.what}")
             assert math.radians(parameter.low) >= robot.limits.lower_rad[index] - 1e-6
             assert math.radians(parameter.high) <= robot.limits.upper_rad[index] + 1e-6
+
+
+@pytest.mark.parametrize(
+    "arguments",
+    [["--poses", "1,a"], ["--elite", "9", "--population", "8"], ["--rounds", "0"], ["--time-limit", "-1"]],
+)
+def test_bad_arguments_exit_2_without_output(tmp_path: Path, arguments: list[str]) -> None:
+    out = tmp_path / "motion.yaml"
+    assert main(["getup-search", "--out", str(out), *arguments]) == 2
+    assert not out.exists()
