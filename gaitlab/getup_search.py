@@ -136,7 +136,7 @@ FACE_DOWN = Template(
         Parameter(1, "shoulder_pitch", -120, 120),
         Parameter(1, "hip_pitch", -100, -60),
         Parameter(1, "knee", 80, 129),
-        Parameter(1, "ankle_pitch", -60, 45),
+        Parameter(1, "ankle_pitch", -60, 44),
         Parameter(1, "torso_pitch", 70, 140),
         Parameter(2, "duration_s", 0.2, 1.2),
         Parameter(2, "shoulder_pitch", -120, 120),
@@ -148,7 +148,49 @@ FACE_DOWN = Template(
     ),
 )
 
-TEMPLATES = {"face_up": FACE_UP, "face_down": FACE_DOWN}
+FACE_DOWN_PIKE = Template(
+    name="getup_face_down",
+    starts_from="face_down",
+    start="FACE_DOWN",
+    keyframes=(
+        {"name": "lying", "torso_rpy_deg": [0, 91, 0], "contacts": ["torso", "left_foot", "right_foot"]},
+        {
+            "name": "pike",
+            "symmetric_deg": {"hip_pitch": -100, "knee": 0, "ankle_pitch": 0},
+            "torso_rpy_deg": [0, 120, 0],
+            "contacts": ["torso", "head", "left_foot", "right_foot"],
+        },
+        {
+            "name": "lift the torso over the feet",
+            "symmetric_deg": {"hip_pitch": -80, "knee": 20, "ankle_pitch": 20},
+            "torso_rpy_deg": [0, 60, 0],
+            "contacts": ["left_foot", "right_foot"],
+            "tips": True,
+        },
+        {
+            "name": "standing",
+            "symmetric_deg": {"hip_pitch": -15, "knee": 30, "ankle_pitch": -15, "shoulder_pitch": 0},
+            "torso_rpy_deg": [0, 0, 0],
+            "contacts": ["left_foot", "right_foot"],
+        },
+    ),
+    parameters=(
+        Parameter(1, "duration_s", 0.6, 2.0),
+        Parameter(1, "shoulder_pitch", -120, 120),
+        Parameter(1, "knee", 0, 60),
+        Parameter(1, "ankle_pitch", -60, 44),
+        Parameter(1, "torso_pitch", 90, 150),
+        Parameter(2, "duration_s", 0.2, 1.2),
+        Parameter(2, "shoulder_pitch", -120, 120),
+        Parameter(2, "hip_pitch", -100, -40),
+        Parameter(2, "knee", 0, 60),
+        Parameter(2, "ankle_pitch", -30, 44),
+        Parameter(2, "torso_pitch", 20, 110),
+        Parameter(3, "duration_s", 0.6, 2.5),
+    ),
+)
+
+TEMPLATES = {"face_up": FACE_UP, "face_down": FACE_DOWN, "face_down_pike": FACE_DOWN_PIKE}
 
 
 SPEED_SHARE = 0.98

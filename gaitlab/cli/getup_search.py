@@ -30,7 +30,10 @@ def register(commands: Subcommands) -> None:
         "getup-search", help="cross-entropy search of a get-up keyframe motion in MuJoCo; writes the best"
     )
     search.add_argument(
-        "--motion", choices=["face_up", "face_down"], default="face_up", help="which template"
+        "--motion",
+        choices=["face_up", "face_down", "face_down_pike"],
+        default="face_up",
+        help="which template",
     )
     search.add_argument("--out", type=Path, required=True, help="keyframe file to write (.yaml)")
     search.add_argument("--rounds", type=_count, default=8, help="search rounds (default: 8)")

@@ -64,8 +64,8 @@ def test_template_ranges_are_within_the_joint_limits() -> None:
             if parameter.what in ("duration_s", "torso_pitch"):
                 continue
             index = robot.joint_names.index(f"left_{parameter.what}")
-            assert math.radians(parameter.low) >= robot.limits.lower_rad[index] - 1e-6
-            assert math.radians(parameter.high) <= robot.limits.upper_rad[index] + 1e-6
+            assert math.radians(parameter.low) >= robot.limits.lower_rad[index]
+            assert math.radians(parameter.high) <= robot.limits.upper_rad[index]
 
 
 @pytest.mark.parametrize(
