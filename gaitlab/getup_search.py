@@ -1,7 +1,7 @@
 """Search a momentum get-up in MuJoCo (`gaitlab getup-search`, docs/getup.md): a keyframe motion with a
 few parameters (joint angles of its keyframes, segment durations) is written as a keyframe file,
-analysed, checked and exported like any other, then played from lying poses through the on-board
-sequence (`runtime.sim.getup_run.get_up`); a cross-entropy search in numpy minimises the cost
+tabulated without feed-forward and validated as the runtime validates tables, then played from lying
+poses through the on-board sequence (`runtime.sim.getup_run.get_up`); a cross-entropy search in numpy minimises the cost
 (not standing at the end, the time it took, the largest torque asked over a motor limit)."""
 
 from __future__ import annotations
@@ -266,16 +266,14 @@ class Evaluation:
     why: str
 
 
-def evaluate(
-    template: Template, x: np.ndarray, seeds: list[int], time_limit_s: float, feedforward: bool = True
-) -> Evaluation:
-    """Export `template` at `x` and run one get-up trial per seed from `template.start`; cost: per
-    trial 10 if it did not stand (plus its final tilt / π) else its time / `time_limit_s`, plus the
-    largest torque asked above 1 of a motor limit times `ASKED_WEIGHT`; 100 when the runtime refuses the table. Without
-    `feedforward` the table carries no torques (PD alone; 20 times faster to build: the search's)."""
+def evaluate(template: Template, x: np.ndarray, seeds: list[int], time_limit_s: float) -> Evaluation:
+    """Tabulate `template` at `x` without torques (PD alone: 0.3 s instead of 17 s for the contact
+    inverse dynamics) and run one get-up trial per seed from `template.start`. Cost per trial: its
+    time / `time_limit_s` if it stood, else 10 + final tilt / π + the share of the table not reached;
+    plus `ASKED_WEIGHT` per motor limit asked beyond 1; 100 when the runtime refuses the table."""
     from gaitlab.motion.checks import motion_checks
     from gaitlab.motion.load import load_motion
-    from gaitlab.motion.table import analyse_motion, build_motion_table
+    from gaitlab.motion.table import build_motion_table
     from runtime.getup import GetUp
     from runtime.player import Player
     from runtime.sim.getup_run import LyingStart, get_up, lay_down
@@ -286,10 +284,8 @@ def evaluate(
     try:
         text = keyframe_yaml(template, x).encode()
         motion = load_motion(source, text)
-        analysis = analyse_motion(motion) if feedforward else _without_contacts(motion)
-        table = build_motion_table(
-            analysis, motion_checks(analysis), None if feedforward else analysis.contact
-        )
+        analysis = _without_contacts(motion)
+        table = build_motion_table(analysis, motion_checks(analysis), analysis.contact)
         robot = analysis.robot
         validate_table(table, robot, source, robot.control_period_s)
     except InputError as error:

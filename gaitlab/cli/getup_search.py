@@ -61,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
     poses = args.poses
 
     def cost(x: np.ndarray) -> Evaluation:
-        return evaluate(template, x, poses, args.time_limit, feedforward=False)
+        return evaluate(template, x, poses, args.time_limit)
 
     def report(round_index: int, x: np.ndarray, e: Evaluation) -> None:
         values = " ".join(f"{v:.3g}" for v in x)
