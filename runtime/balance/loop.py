@@ -25,6 +25,7 @@ from runtime.backend import RobotState
 from runtime.balance.estimation import AttitudeEstimator, ContactDetector
 from runtime.balance.kinematics import MeasuredKinematics, rotation_of_tilt
 from runtime.balance.plan import BalancePlan
+from runtime.balance.stuck_sensors import StuckSensors
 from runtime.errors import ConfigurationError, InputError
 from runtime.joint_control import GravitySource
 from runtime.robot.model import Robot
@@ -93,6 +94,7 @@ class BalanceLoop:
         self.stabilizer = Stabilizer(stabilizer_gains(robot, config), period_s)
         self.estimator = AttitudeEstimator(config.attitude_kp_rad_s, config.attitude_ki_rad_s2)
         self.contacts = ContactDetector(config.touchdown_force_N, config.liftoff_force_N)
+        self.stuck = StuckSensors(period_s, config.liftoff_force_N)
         self.kinematics = MeasuredKinematics(robot)
         self.planned_kinematics = MeasuredKinematics(robot)
         self._swing_twist = np.zeros((2, 6))
@@ -146,6 +148,7 @@ class BalanceLoop:
         self.stabilizer.reset()
         self.estimator.reset(state.quat_torso_to_world_wxyz)
         self.contacts.reset()
+        self.stuck.reset()
         self.delta_q_rad[:] = 0.0
         self.delta_tau_Nm[:] = 0.0
         self._swing_twist[:] = 0.0
@@ -308,7 +311,7 @@ class BalanceLoop:
         for value in state.q_rad:
             if not math.isfinite(float(value)):
                 return f"a joint angle reads {float(value)}"
-        return None
+        return self.stuck.check(state)
 
 
 def unplayable(

@@ -43,7 +43,7 @@ from typing import TextIO
 
 import numpy as np
 
-from runtime.backend import CommandMode, JointCommand
+from runtime.backend import CommandMode, JointCommand, RobotState
 from runtime.errors import GaitlabRuntimeError
 from runtime.link import protocol
 from runtime.link.auth import LinkKey, Seal, load_key, new_session
@@ -52,6 +52,7 @@ from runtime.realtime import enter_realtime, garbage_collection_paused
 from runtime.robot.model import Robot
 from runtime.robot.side import Side
 from runtime.sim.mujoco_backend import MujocoSim
+from runtime.sim.sensor_faults import SensorFault
 
 WATCHDOG_S = 0.020
 """Without a COMMAND for this long the robot latches damping [s]."""
@@ -96,7 +97,8 @@ class SimServer:
     `port` 0 picks a free port (read it from `address`). `host` must be loopback unless
     `allow_remote`, which needs a `key` (then only authenticated packets are accepted). `drop_after`
     (a test hook) stops sending STATEs after that many, while still simulating, so that the
-    controller sees a stale stream.
+    controller sees a stale stream. `sensor_fault` (a test hook, `runtime.sim.sensor_faults`) breaks a
+    sensor field of the STATEs sent from a robot time on.
     """
 
     def __init__(
@@ -110,6 +112,7 @@ class SimServer:
         drop_after: int | None = None,
         log: TextIO | None = None,
         key: LinkKey | None = None,
+        sensor_fault: SensorFault | None = None,
     ):
         if allow_remote and key is None:
             raise protocol.RemoteAddressError(
@@ -125,6 +128,7 @@ class SimServer:
         self.period_s = self.sim.period_s
         self.watchdog_s = float(watchdog_s)
         self.drop_after = drop_after
+        self.sensor_fault = sensor_fault
         self.stats = ServerStats()
         self._log = sys.stderr if log is None else log
         self._logged: dict[str, int] = {}
@@ -324,15 +328,9 @@ class SimServer:
         self._ready = True
         self._armed = self._latched = False
         self._tick = 0
-        packet = protocol.encode_state(
-            self._next_sequence(),
-            state,
-            CommandMode.TORQUE,
-            StateFlags.RESET_REPLY,
-            reset.sequence,
-            seal=self._seal(),
-        )
-        self._send_state(packet)
+        if self.sensor_fault is not None:
+            self.sensor_fault.reset()
+        self._send_state(state, CommandMode.TORQUE, StateFlags.RESET_REPLY, reset.sequence)
 
     def _command(self, message: protocol.Command, now_ns: int) -> None:
         if not self._ready or self._latched:
@@ -351,10 +349,7 @@ class SimServer:
         self.stats.commands += 1
         self._held, self._held_saturated, self._held_reply_to = command, bool(flags), message.sequence
         self._armed, self._anchor_ns, self._tick = True, now_ns, 0
-        packet = protocol.encode_state(
-            self._next_sequence(), state, command.mode, flags, message.sequence, seal=self._seal()
-        )
-        self._send_state(packet)
+        self._send_state(state, command.mode, flags, message.sequence)
 
     # ------------------------------------------------------------------ the robot's own clock
 
@@ -387,10 +382,7 @@ class SimServer:
             flags = StateFlags.HELD | (StateFlags.SATURATED if self._held_saturated else StateFlags.NONE)
             self.stats.held_steps += 1
         state = self.sim.step(command)
-        packet = protocol.encode_state(
-            self._next_sequence(), state, command.mode, flags, self._held_reply_to, seal=self._seal()
-        )
-        self._send_state(packet)
+        self._send_state(state, command.mode, flags, self._held_reply_to)
 
     # ------------------------------------------------------------------ sending
 
@@ -403,7 +395,11 @@ class SimServer:
         self._tx_sequence += 1
         return sequence
 
-    def _send_state(self, packet: bytes) -> None:
+    def _send_state(self, state: RobotState, mode: CommandMode, flags: StateFlags, reply_to: int) -> None:
+        """Send `state` (as `sensor_fault` breaks it) to the controller, unless `drop_after` says not to."""
+        if self.sensor_fault is not None:
+            state = self.sensor_fault.seen(state)
+        packet = protocol.encode_state(self._next_sequence(), state, mode, flags, reply_to, seal=self._seal())
         if self.drop_after is not None and self.stats.states_sent >= self.drop_after:
             self.stats.states_dropped += 1
             return
@@ -469,6 +465,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="N",
         help="test hook: stop sending STATEs after N of them (the simulation goes on)",
     )
+    parser.add_argument(
+        "--sensor-fault",
+        metavar="SENSOR:KIND@T",
+        help="test hook: from robot time T [s] on, send the force sensors or the IMU (SENSOR force|imu) "
+        "as NaN (KIND missing) or stuck at their value at T (frozen)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -486,6 +488,7 @@ def run(args: argparse.Namespace) -> int:
             watchdog_s=args.watchdog_ms / 1000,
             drop_after=args.drop_after,
             key=key,
+            sensor_fault=None if args.sensor_fault is None else SensorFault.parse(args.sensor_fault),
         )
     except GaitlabRuntimeError as error:
         print(f"sim-server: error: {error}", file=sys.stderr)
