@@ -28,7 +28,7 @@ import importlib
 import math
 import tempfile
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Literal, Protocol
 
@@ -567,40 +567,42 @@ def _held(sweep: Sweep) -> str:
     return f">= {_shown(held, unit)}" if first is None else _shown(held, unit)
 
 
+@dataclass(frozen=True)
+class SweepRow:
+    """One kind of one table: what open loop and the stabilizer hold, and the stabilized verdict."""
+
+    kind: str
+    open_loop: str
+    stabilized: str
+    verdict: str
+    """`>= 60 N: met`, `... NOT met (at V: why)`, or "" (no bar, or not swept stabilized)."""
+    meets_bar: bool | None
+
+
+def sweep_rows(sweeps: Sequence[Sweep], table: str) -> list[SweepRow]:
+    """The rows of `table`'s robustness table, one per kind in first-swept order."""
+    rows = []
+    for kind in dict.fromkeys(s.kind for s in sweeps if s.table == table):
+        cells, verdict, meets = [], "", None
+        for stabilized in (False, True):
+            found = [s for s in sweeps if (s.table, s.kind, s.stabilized) == (table, kind, stabilized)]
+            cells.append(_held(found[0]) if found else "-")
+            if found and stabilized and kind in BAR:
+                sweep, first = found[0], found[0].first_failure
+                meets = sweep.meets_bar
+                verdict = f"{BAR[kind].text}: {'met' if meets else 'NOT met'}"
+                if first is not None and not meets:
+                    verdict += f" (at {_shown(first.value, PERTURBATIONS[kind].unit)}: {first.reason})"
+        rows.append(SweepRow(kind, cells[0], cells[1], verdict, meets))
+    return rows
+
+
 def format_sweeps(sweeps: list[Sweep]) -> str:
     """One table per gait: each kind with what open loop and the stabilizer hold, and the bar."""
     lines: list[str] = []
     for table in dict.fromkeys(s.table for s in sweeps):
         lines.append(table)
         lines.append(f"  {'perturbation':<18} {'open loop holds':>20} {'stabilized holds':>20}   bar")
-        for kind in dict.fromkeys(s.kind for s in sweeps if s.table == table):
-            cells, verdict = [], ""
-            for stabilized in (False, True):
-                found = [s for s in sweeps if (s.table, s.kind, s.stabilized) == (table, kind, stabilized)]
-                cells.append(_held(found[0]) if found else "-")
-                if found and stabilized and kind in BAR:
-                    sweep, first = found[0], found[0].first_failure
-                    verdict = f"{BAR[kind].text}: {'met' if sweep.meets_bar else 'NOT met'}"
-                    if first is not None and not sweep.meets_bar:
-                        verdict += f" (at {_shown(first.value, PERTURBATIONS[kind].unit)}: {first.reason})"
-            lines.append(f"  {kind:<18} {cells[0]:>20} {cells[1]:>20}   {verdict}")
+        for row in sweep_rows(sweeps, table):
+            lines.append(f"  {row.kind:<18} {row.open_loop:>20} {row.stabilized:>20}   {row.verdict}")
     return "\n".join(lines) + "\n"
-
-
-def sweeps_to_json(sweeps: list[Sweep]) -> list[dict[str, object]]:
-    """The sweeps as plain data (`--json`)."""
-    return [
-        {
-            "table": s.table,
-            "kind": s.kind,
-            "unit": PERTURBATIONS[s.kind].unit,
-            "stabilized": s.stabilized,
-            "held": s.held,
-            "meets_bar": s.meets_bar,
-            "points": [
-                {"value": p.value, "survived": not p.failed, "reason": p.reason, **asdict(p.outcome)}
-                for p in s.points
-            ],
-        }
-        for s in sweeps
-    ]

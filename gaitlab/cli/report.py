@@ -37,6 +37,14 @@ def register(commands: Subcommands) -> None:
     report.add_argument(
         "--required-margin", type=DISTANCE_M, help="static margin every gait must keep [m] (overrides files)"
     )
+    report.add_argument(
+        "--robustness",
+        type=Path,
+        action="append",
+        default=[],
+        metavar="FILE",
+        help="a `gaitlab robustness --json` file (repeatable): the pages of its tables' gaits show its sweeps",
+    )
     report.set_defaults(run=run)
 
 
@@ -64,6 +72,7 @@ def run(args: argparse.Namespace) -> int:
         args.required_margin,
         progress=_line,
         executor=executor_from(args),
+        robustness=args.robustness,
     )
     print(f"report of {len(result.gaits)} gait(s): {result.index}")
     return EXIT_OK if result.passed else EXIT_CHECK_FAILED

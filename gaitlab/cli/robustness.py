@@ -56,7 +56,8 @@ def run(args: argparse.Namespace) -> int:
     from gaitlab import strict_json
     from gaitlab.cli.common import executor_from
     from gaitlab.files import write_atomically
-    from gaitlab.robustness import SweepTask, format_sweeps, parse_perturbations, run_sweeps, sweeps_to_json
+    from gaitlab.robustness import SweepTask, format_sweeps, parse_perturbations, run_sweeps
+    from gaitlab.robustness_files import sweeps_to_json
     from runtime.balance.loop import check_playable
     from runtime.robot.model import load_robot
     from runtime.table_validation import load_sequence, robot_of_tables

@@ -306,7 +306,7 @@ def chromium() -> Path:
     return CHROMIUM
 
 
-def screenshot(browser: Path, page: Path, out: Path, profile: Path) -> None:
+def screenshot(browser: Path, page: Path, out: Path, profile: Path, height_px: int = 2400) -> None:
     command = [
         str(browser),
         "--headless",
@@ -319,7 +319,7 @@ def screenshot(browser: Path, page: Path, out: Path, profile: Path) -> None:
         "--disable-sync",
         f"--user-data-dir={profile}",
         f"--screenshot={out}",
-        "--window-size=1280,2400",
+        f"--window-size=1280,{height_px}",
         page.resolve().as_uri(),
     ]
     done = subprocess.run(command, capture_output=True, text=True, timeout=SCREENSHOT_TIMEOUT_S)

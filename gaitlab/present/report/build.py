@@ -25,6 +25,7 @@ from gaitlab.phases.load import load_gait
 from gaitlab.phases.schema import PhaseFile
 from gaitlab.present.report import plots as report_plots
 from gaitlab.present.report.html import render_gait_page, render_index
+from gaitlab.present.report.robustness import load_robustness, sweeps_of
 from gaitlab.present.report.summary import INDEX, GaitSummary, Image, Job, ReportResult, SimulationSummary
 from runtime.errors import InputError, Problem
 from runtime.table import SUFFIX, encode_table
@@ -79,12 +80,15 @@ def write_report(
     required_margin_m: float | None = None,
     progress: Callable[[GaitSummary], None] | None = None,
     executor: Executor | None = None,
+    robustness: Sequence[Path] = (),
 ) -> ReportResult:
-    """`build_report` returning every gait's summary too; `progress` is called as each gait is done."""
+    """`build_report` returning every gait's summary too; `progress` is called as each gait is done;
+    `robustness`: `gaitlab robustness --json` files, whose sweeps the pages of their gaits show."""
     if jobs < 1:
         raise UsageError(f"--jobs: expected a positive number of worker processes, found {jobs}")
     sources = gait_files(paths)
     gaits = _load_all(sources)
+    sweeps = load_robustness(robustness)
     slugs = _unique_slugs([gait.name for gait in gaits])
     pages = [f"{slug}.html" for slug in slugs]
     work = [
@@ -96,6 +100,8 @@ def write_report(
             required_margin_m,
             (pages[i - 1], gaits[i - 1].name) if i > 0 else None,
             (pages[i + 1], gaits[i + 1].name) if i + 1 < len(gaits) else None,
+            sweeps_of(gaits[i].name, sweeps),
+            bool(robustness),
         )
         for i, (source, slug) in enumerate(zip(sources, slugs, strict=True))
     ]

@@ -14,6 +14,7 @@ from gaitlab.analysis import GaitAnalysis
 from gaitlab.checks.result import GaitReport, Status
 from gaitlab.phases.gait import Gait
 from gaitlab.phases.trajectory import phase_start_times_s
+from gaitlab.present.report.robustness import robustness_section
 from gaitlab.present.report.summary import INDEX, SATURATED, GaitSummary, Image, Job
 
 _CSS = """
@@ -41,6 +42,7 @@ span.fail { color: #a40000; font-weight: bold; }
 span.pass { color: #126b12; font-weight: bold; }
 figure { margin: 12px 0 20px; }
 figure img { max-width: 100%; height: auto; border: 1px solid #eee; }
+p.note { color: #555; font-style: italic; }
 figcaption { color: #555; font-size: 0.9em; max-width: 1100px; }
 footer { margin-top: 40px; color: #777; font-size: 0.85em; }
 """
@@ -273,6 +275,8 @@ def render_gait_page(
         _figure_html(by_name["alpha"]),
         '<h2 id="simulation">Simulation (MuJoCo)</h2>',
         _simulation_section(summary, job, simulation_images),
+        '<h2 id="robustness">Robustness (MuJoCo, open loop and stabilized)</h2>',
+        robustness_section(gait.name, job.robustness, job.robustness_given),
         '<h2 id="phases">Phases</h2>',
         _phase_table(gait),
     ]

@@ -7,6 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
+from gaitlab.robustness import Sweep
+
 SATURATED = 0.999
 """A playback torque peak at or above this fraction of the motor limit is marked: the guard saturated it."""
 
@@ -116,7 +118,11 @@ class Job:
     previous: tuple[str, str] | None
     """(page, gait name) of the previous gait in the index, for the navigation bar."""
     following: tuple[str, str] | None
-    """Permission bits of the written files (the umask's, not `mkstemp`'s owner-only 0o600)."""
+    """(page, gait name) of the next gait in the index."""
+    robustness: tuple[Sweep, ...] = ()
+    """The robustness sweeps of the gait's tables (`gaitlab report --robustness`)."""
+    robustness_given: bool = False
+    """Robustness files were given to the report (for this gait or others)."""
 
 
 @dataclass(frozen=True)
