@@ -39,7 +39,10 @@ ZMP bang-bang across the support polygon; in MuJoCo the measured centre of press
 late, overshoots onto the outer edge of the stance foot and the robot rolls over it, even at a 49 mm
 ZMP margin and with full inverse-dynamics feed-forward. Measured with `gaitlab play` on the shipped
 walk_forward, side_step_left and kick_left: 20 mm plays all three without a fall (1.5-1.7x faster),
-30 mm only the kick. The originals reach 20-38 mm, but slowly (eq. 2 has no jumps)."""
+30 mm only the kick. The originals reach 20-38 mm, but slowly (eq. 2 has no jumps). With the balance
+stabilizer 20 mm is also the largest excursion at which walk_forward, turn_left and side_step_left,
+played stabilized, keep holding the balance bar's perturbations (25, 30 and 40 mm lose the floor
+rolls and the torque x 0.7; docs/balance.md, "Retiming on the stabilizer")."""
 
 
 ACTIVE_UTILISATION = 0.98
