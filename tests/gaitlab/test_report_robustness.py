@@ -9,6 +9,7 @@ from pathlib import Path
 
 import matplotlib.image
 import numpy as np
+import pytest
 
 from gaitlab import strict_json
 from gaitlab.cli import main
@@ -47,6 +48,11 @@ def _write(path: Path, sweeps: list[Sweep]) -> Path:
     return path
 
 
+def _report(out: Path, *arguments: str) -> int:
+    """`gaitlab report ... --out OUT --no-simulate` of the shipped gaits and options in `arguments`."""
+    return main(["report", *arguments, "--out", str(out), "--no-simulate"])
+
+
 def _rows(page: Path) -> list[list[str]]:
     """The cells' text of every row of the page's robustness tables."""
     html = page.read_text()
@@ -71,7 +77,7 @@ def test_a_page_shows_its_gaits_robustness_and_another_says_there_is_none(tmp_pa
     measured = _write(tmp_path / "stand.robustness.json", _sweeps())
     out = tmp_path / "report"
     gaits = [str(SHIPPED / "stand.yaml"), str(SHIPPED / "kick_left.yaml")]
-    assert main(["report", *gaits, "--out", str(out), "--no-simulate", "--robustness", str(measured)]) == 0
+    assert _report(out, *gaits, "--robustness", str(measured)) == 0
     assert_page_resolves(out / "stand.html")
     rows = _rows(out / "stand.html")
     by_kind = {(row[0], row[2], row[3]): row[4] for row in rows}
@@ -91,12 +97,14 @@ def test_a_page_shows_its_gaits_robustness_and_another_says_there_is_none(tmp_pa
 
 
 def test_a_page_built_without_robustness_files_says_so(tmp_path: Path) -> None:
-    assert main(["report", str(SHIPPED / "stand.yaml"), "--out", str(tmp_path), "--no-simulate"]) == 0
+    assert _report(tmp_path, str(SHIPPED / "stand.yaml")) == 0
     html = (tmp_path / "stand.html").read_text()
     assert "No robustness measured for this gait: the report was built without robustness files" in html
 
 
-def test_a_bad_robustness_file_is_refused_before_anything_is_written(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+def test_a_bad_robustness_file_is_refused_before_anything_is_written(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     data = sweeps_to_json(_sweeps())
     data[1]["kind"] = "shove"
     bad = tmp_path / "bad.json"
@@ -109,7 +117,7 @@ def test_a_bad_robustness_file_is_refused_before_anything_is_written(tmp_path: P
         (monte_carlo, "trials.json: [0].table: not a robustness sweep file"),
         (tmp_path / "missing.json", "missing.json: cannot read the robustness file"),
     ):
-        code = main(["report", str(SHIPPED / "stand.yaml"), "--out", str(out), "--robustness", str(file)])
+        code = _report(out, str(SHIPPED / "stand.yaml"), "--robustness", str(file))
         assert code == 2
         err = capsys.readouterr().err
         assert expected in err and "Traceback" not in err
@@ -123,20 +131,7 @@ def test_headless_chromium_draws_the_robustness_table(
     """The page as a user sees it: the table is drawn, its two rows that miss the bar in red."""
     measured = _write(tmp_path / "stand.robustness.json", _sweeps())
     out = tmp_path / "report"
-    assert (
-        main(
-            [
-                "report",
-                str(SHIPPED / "stand.yaml"),
-                "--out",
-                str(out),
-                "--no-simulate",
-                "--robustness",
-                str(measured),
-            ]
-        )
-        == 0
-    )
+    assert _report(out, str(SHIPPED / "stand.yaml"), "--robustness", str(measured)) == 0
     shot = tmp_path / "stand.png"
     screenshot(chromium, out / "stand.html", shot, tmp_path / "profile", height_px=8000)
     assert png_size(shot) == (1280, 8000)

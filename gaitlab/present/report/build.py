@@ -9,7 +9,7 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TypeVar
 
 import numpy as np
 
@@ -25,13 +25,16 @@ from gaitlab.phases.load import load_gait
 from gaitlab.phases.schema import PhaseFile
 from gaitlab.present.report import plots as report_plots
 from gaitlab.present.report.html import render_gait_page, render_index
-from gaitlab.present.report.robustness import load_robustness, sweeps_of
+from gaitlab.present.report.robustness import sweeps_of
 from gaitlab.present.report.summary import INDEX, GaitSummary, Image, Job, ReportResult, SimulationSummary
+from gaitlab.robustness_files import read_sweeps
 from runtime.errors import InputError, Problem
 from runtime.table import SUFFIX, encode_table
 
 if TYPE_CHECKING:
     from runtime.player import PlaybackResult
+
+Loaded = TypeVar("Loaded")
 
 __all__ = [
     "GaitSummary",
@@ -87,8 +90,8 @@ def write_report(
     if jobs < 1:
         raise UsageError(f"--jobs: expected a positive number of worker processes, found {jobs}")
     sources = gait_files(paths)
-    gaits = _load_all(sources)
-    sweeps = load_robustness(robustness)
+    gaits = _load_all(sources, load_gait)
+    sweeps = [sweep for sweeps in _load_all(robustness, read_sweeps) for sweep in sweeps]
     slugs = _unique_slugs([gait.name for gait in gaits])
     pages = [f"{slug}.html" for slug in slugs]
     work = [
@@ -123,18 +126,18 @@ def write_report(
     return ReportResult(index, tuple(summaries))
 
 
-def _load_all(sources: list[Path]) -> list[Gait]:
-    """Load every phase file first, so that bad input is refused (all problems at once) before any write."""
-    gaits: list[Gait] = []
+def _load_all(sources: Sequence[Path], load: Callable[[Path], Loaded]) -> list[Loaded]:
+    """`load` every file first, so that bad input is refused (all problems at once) before any write."""
+    loaded: list[Loaded] = []
     problems: list[Problem] = []
     for source in sources:
         try:
-            gaits.append(load_gait(source))
+            loaded.append(load(source))
         except InputError as error:
             problems.extend(error.problems)
     if problems:
         raise InputError(problems)
-    return gaits
+    return loaded
 
 
 def _unique_slugs(names: Sequence[str]) -> list[str]:

@@ -6,29 +6,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from html import escape as _e
-from pathlib import Path
 
 from gaitlab.robustness import Sweep, sweep_rows
-from gaitlab.robustness_files import read_sweeps
-from runtime.errors import InputError, Problem
 from runtime.sim.perturbation_kinds import PERTURBATIONS
 
 RETIMED = "_retimed"
 """What `gaitlab retime` appends to a gait's name for its table."""
-
-
-def load_robustness(paths: Sequence[Path]) -> list[Sweep]:
-    """Every sweep of the files, in order; InputError with every file's problem (read before anything is written)."""
-    sweeps: list[Sweep] = []
-    problems: list[Problem] = []
-    for path in paths:
-        try:
-            sweeps.extend(read_sweeps(path))
-        except InputError as error:
-            problems.extend(error.problems)
-    if problems:
-        raise InputError(problems)
-    return sweeps
 
 
 def sweeps_of(gait: str, sweeps: Sequence[Sweep]) -> tuple[Sweep, ...]:
