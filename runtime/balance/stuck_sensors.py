@@ -25,34 +25,34 @@ STUCK_SENSOR_S = 0.05
 
 
 class StuckSensors:
-    """Counts, per sensor, the periods its reading has not changed; `check` says which one is stuck."""
+    """Counts, per sensor, the periods its reading has not changed; `check` says which one is stuck.
+    Readings are compared as their bytes (a few hundred nanoseconds a period)."""
 
     def __init__(self, period_s: float, loaded_force_N: float):
         self.periods = max(2, round(STUCK_SENSOR_S / period_s))
         """Periods of an unchanged reading that make it old."""
         self.loaded_force_N = loaded_force_N
-        self._imu = np.full(6, np.nan)
-        self._force = np.full(8, np.nan)
-        self._same = np.zeros(3, dtype=int)
-        """Periods unchanged of the IMU, the left and the right foot's forces."""
+        self._last = [b"", b"", b""]
+        """The last IMU reading and each foot's forces, as bytes."""
+        self._same = [0, 0, 0]
+        """Periods unchanged of the IMU, the left and the right foot's forces (a foot's only while loaded)."""
 
     def reset(self) -> None:
-        self._imu[:] = np.nan
-        self._force[:] = np.nan
-        self._same[:] = 0
+        self._last = [b"", b"", b""]
+        self._same = [0, 0, 0]
 
     def check(self, state: RobotState) -> str | None:
         """Take this period's readings; what is stuck, or None."""
-        imu = np.concatenate((state.gyro_rad_s, state.accel_m_s2))
-        self._same[0] = self._same[0] + 1 if np.array_equal(imu, self._imu) else 0
-        self._imu[:] = imu
         forces = state.foot_force_N
-        for j in range(2):
-            corners = slice(4 * j, 4 * j + 4)
-            loaded = float(np.sum(forces[corners])) > self.loaded_force_N
-            same = loaded and np.array_equal(forces[corners], self._force[corners])
-            self._same[1 + j] = self._same[1 + j] + 1 if same else 0
-            self._force[corners] = forces[corners]
+        raw = forces.tobytes()
+        size = len(raw) // 2
+        readings = (state.gyro_rad_s.tobytes() + state.accel_m_s2.tobytes(), raw[:size], raw[size:])
+        for i, reading in enumerate(readings):
+            same = reading == self._last[i]
+            if same and i > 0:  # a foot in the air reads the same zeros: only a loaded foot's count
+                same = float(np.sum(forces[4 * (i - 1) : 4 * i])) > self.loaded_force_N
+            self._same[i] = self._same[i] + 1 if same else 0
+            self._last[i] = reading
         if self._same[0] >= self.periods:
             return f"IMU reading unchanged for {self._same[0]} periods (an old value: a stuck sensor or bus)"
         for j in range(2):
