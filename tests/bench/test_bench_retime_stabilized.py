@@ -1,4 +1,4 @@
-"""Benchmark (`make bench`, about 15 minutes of MuJoCo on 2 cores): the ZMP excursion of `gaitlab
+"""Benchmark (`make bench`, 15 minutes of MuJoCo or more on 2 cores; not yet run through): the ZMP excursion of `gaitlab
 retime` against the balance bar, with the stabilizer (docs/balance.md, "Retiming on the stabilizer").
 
 walk_forward, turn_left and side_step_left retimed at each excursion of `EXCURSIONS_M`, each played
