@@ -126,6 +126,8 @@ class Stabilizer:
         self.landed_at_m = np.zeros((2, 2))
         """Planned position when it met the ground (its offset then cancels the planned motion)."""
         self.landed_offset_m = np.zeros((2, 2))
+        self.landed_height_m = [0.0, 0.0]
+        """Measured height of a landed foot's sole above the stance sole when it met the ground [m]."""
         self.was_planned_down = [True, True]
         self.touched = [True, True]
         """The foot has met the ground since it was last planned down."""
@@ -158,7 +160,7 @@ class Stabilizer:
         """One period. Measured: the CoM relative to each sole in its level heading frame (2, 3) [m]
         and its horizontal rate (2, 2) [m/s], each sole's heading in the level frame (2,) [rad], the
         right sole's position from the left one in the level frame (x, y) [m], each foot's normal force
-        (2,) [N] and detected contact; `plan` the table's row."""
+        (2,) [N] and detected contact; `plan` the table's row. `right_sole_from_left_m` is (x, y, z) [m]."""
         g = self.gains
         loaded = [in_contact[j] and force_N[j] > g.contact_force_N for j in range(2)]
         o = self.offset_m
@@ -181,7 +183,7 @@ class Stabilizer:
         self._ankles(dpx, dpy, force_N, loaded, plan)
         both_down = (plan.contact[0] or self.landed[0]) and (plan.contact[1] or self.landed[1])
         self._load_split(target_share, force_N, bool(both_down))
-        self._touchdown(in_contact, plan)
+        self._touchdown(in_contact, float(right_sole_from_left_m[2]), plan)
         if plan.contact[0] != plan.contact[1]:
             self._step(error, plan)
         for j in range(2):
@@ -262,8 +264,10 @@ class Stabilizer:
             self.leg_difference_m + self.dt * rate, -g.max_leg_difference_m, g.max_leg_difference_m
         )
 
-    def _touchdown(self, in_contact: tuple[bool, bool], plan: PlanRow) -> None:
-        """Late touchdown: keep reaching down; early touchdown: stay where the ground was met."""
+    def _touchdown(self, in_contact: tuple[bool, bool], right_above_left_m: float, plan: PlanRow) -> None:
+        """Late touchdown: keep reaching down; early touchdown: stay where the ground was met (its
+        measured height above the stance sole, `right_above_left_m` for the right foot [m]), the load
+        then coming from the load-split control rather than from a leg pressed below the ground."""
         g = self.gains
         for j in range(2):
             planned = bool(plan.contact[j])
@@ -290,12 +294,15 @@ class Stabilizer:
                 self.landed[j] = self.touched[j] = True
                 self.landed_at_m[j] = plan.sole_position_m[j, :2]
                 self.landed_offset_m[j] = self.offset_m[j]
+                self.landed_height_m[j] = right_above_left_m if j == 1 else -right_above_left_m
             if self.landed[j]:
                 # hold the foot where it met the ground: cancel the planned motion since then
                 self.offset_m[j] = self.landed_offset_m[j] - (
                     plan.sole_position_m[j, :2] - self.landed_at_m[j]
                 )
-                self.height_m[j] = -float(plan.sole_position_m[j, 2])
+                stance = 1 - j
+                planned_above = float(plan.sole_position_m[j, 2] - plan.sole_position_m[stance, 2])
+                self.height_m[j] = self.landed_height_m[j] - planned_above + self.height_m[stance]
 
     def _step(self, error: np.ndarray, plan: PlanRow) -> None:
         """Move the swinging foot's landing by the DCM error the ankles will not absorb by then."""

@@ -119,7 +119,7 @@ class BalanceLoop:
         self._com = np.zeros((2, 3))
         self._rate = np.zeros((2, 2))
         self._yaw = np.zeros(2)
-        self._right_from_left = np.zeros(2)
+        self._right_from_left = np.zeros(3)
         self._force = np.zeros(2)
         self._twist = np.zeros(6)
         self._relative_rate = np.zeros(3)
@@ -218,9 +218,9 @@ class BalanceLoop:
             self._yaw[j] = yaw
             self._com[j] = (c * level[0] + s * level[1], -s * level[0] + c * level[1], level[2])
             self._rate[j] = (c * level_rate[0] + s * level_rate[1], -s * level_rate[0] + c * level_rate[1])
-        self._right_from_left[:] = (
-            tilt @ (kin.legs[1].position_sole_in_base_m - kin.legs[0].position_sole_in_base_m)
-        )[:2]
+        self._right_from_left[:] = tilt @ (
+            kin.legs[1].position_sole_in_base_m - kin.legs[0].position_sole_in_base_m
+        )
         forces = state.foot_force_N
         for j in range(2):
             self._force[j] = (
