@@ -84,6 +84,9 @@ class StabilizerGains:
     """Predicted excess DCM error beyond which the swinging foot goes down at once [m]."""
     early_landing_rate_m_s: float
     """Speed at which it goes down then [m/s]."""
+    trusted_load_share: float
+    """The foot sensors steer the load split and the touchdown only while the two feet read at least
+    this share of the robot's weight (a load on a sole's edge between the corner sensors is unseen)."""
     contact_force_N: float
     """A foot counts as loaded above this normal force (for the DCM blend and the load split) [N]."""
 
@@ -110,6 +113,8 @@ class Stabilizer:
         self.dt = period_s
         self.ankle_torque_Nm = np.zeros((2, 2))
         self.sole_offset_m = np.zeros((2, 3))
+        self._load_N = np.zeros(2)
+        """Each foot's normal force the stabilizer works with: measured, or planned when not trusted [N]."""
         self.dcm_error_m = np.zeros(2)
         """Last blended DCM error in the plan's world axes [m] (for logs)."""
         self.offset_m = np.zeros((2, 2))
@@ -162,11 +167,19 @@ class Stabilizer:
         right sole's position from the left one in the level frame (x, y) [m], each foot's normal force
         (2,) [N] and detected contact; `plan` the table's row. `right_sole_from_left_m` is (x, y, z) [m]."""
         g = self.gains
-        loaded = [in_contact[j] and force_N[j] > g.contact_force_N for j in range(2)]
         o = self.offset_m
         share = plan.right_share
+        weight = g.mass_kg * GRAVITY_M_S2
+        trusted = float(force_N[0]) + float(force_N[1]) >= g.trusted_load_share * weight
+        load = self._load_N
+        if trusted:
+            load[:] = force_N
+            loaded = [in_contact[j] and force_N[j] > g.contact_force_N for j in range(2)]
+        else:  # the sensors miss load: the plan's split of the weight stands in for them
+            load[:] = ((1.0 - share) * weight, share * weight)
+            loaded = [bool(plan.contact[0]), bool(plan.contact[1])]
         pelvis = ((1.0 - share) * o[0, 0] + share * o[1, 0], (1.0 - share) * o[0, 1] + share * o[1, 1])
-        error = self._dcm_error(com_in_sole_m, com_rate_in_sole_m_s, force_N, loaded, pelvis, plan)
+        error = self._dcm_error(com_in_sole_m, com_rate_in_sole_m_s, load, loaded, pelvis, plan)
         dpx, dpy = g.zmp_gain * error[0], g.zmp_gain * error[1]
         # the level frame's axes against the plan's world axes: the left sole's heading difference
         turn = float(sole_yaw_in_level_rad[0]) - float(plan.sole_yaw_rad[0])
@@ -180,10 +193,10 @@ class Stabilizer:
             target_share = _clip(share + along, 0.0, 1.0)
             moved = target_share - share
             dpx, dpy = dpx - moved * segment[0], dpy - moved * segment[1]
-        self._ankles(dpx, dpy, force_N, loaded, plan)
+        self._ankles(dpx, dpy, load, loaded, plan)
         both_down = (plan.contact[0] or self.landed[0]) and (plan.contact[1] or self.landed[1])
-        self._load_split(target_share, force_N, bool(both_down))
-        self._touchdown(in_contact, float(right_sole_from_left_m[2]), plan)
+        self._load_split(target_share, force_N, bool(both_down) and trusted)
+        self._touchdown(in_contact, trusted, float(right_sole_from_left_m[2]), plan)
         if plan.contact[0] != plan.contact[1]:
             self._step(error, plan)
         for j in range(2):
@@ -264,10 +277,14 @@ class Stabilizer:
             self.leg_difference_m + self.dt * rate, -g.max_leg_difference_m, g.max_leg_difference_m
         )
 
-    def _touchdown(self, in_contact: tuple[bool, bool], right_above_left_m: float, plan: PlanRow) -> None:
-        """Late touchdown: keep reaching down; early touchdown: stay where the ground was met (its
-        measured height above the stance sole, `right_above_left_m` for the right foot [m]), the load
-        then coming from the load-split control rather than from a leg pressed below the ground."""
+    def _touchdown(
+        self, in_contact: tuple[bool, bool], trusted: bool, right_above_left_m: float, plan: PlanRow
+    ) -> None:
+        """Late touchdown: keep reaching down while the sensors account for the weight (`trusted`:
+        else the foot already carries the load they miss); early touchdown: stay where the ground
+        was met (its measured height above the stance sole, `right_above_left_m` for the right foot
+        [m]), the load then coming from the load-split control rather than from a leg pressed below
+        the ground."""
         g = self.gains
         for j in range(2):
             planned = bool(plan.contact[j])
@@ -278,7 +295,7 @@ class Stabilizer:
             self.was_planned_down[j] = planned
             if planned:
                 self.landed[j] = self.lowering[j] = False
-                self.touched[j] = self.touched[j] or in_contact[j]
+                self.touched[j] = self.touched[j] or in_contact[j] or not trusted
                 if not self.touched[j]:
                     self.height_m[j] = max(-g.max_reach_m, self.height_m[j] - g.reach_rate_m_s * self.dt)
                 else:

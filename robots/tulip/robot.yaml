@@ -118,6 +118,7 @@ stabilizer:
   min_step_width_m: 0.12
   early_landing_m: 0.05
   early_landing_rate_m_s: 0.3
+  trusted_load_share: 0.7
   attitude_kp_rad_s: 1.0
   attitude_ki_rad_s2: 0.3
   max_sensor_force_N: 900

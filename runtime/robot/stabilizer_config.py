@@ -54,6 +54,11 @@ class StabilizerConfig(StrictModel):
         description="Predicted DCM excess beyond which the swinging foot goes down at once [m]."
     )
     early_landing_rate_m_s: NonNegativeReal = Field(description="Speed at which it goes down then [m/s].")
+    trusted_load_share: Annotated[Real, Field(ge=0, le=1)] = Field(
+        description="The foot sensors steer the load split and the touchdown only while both feet "
+        "together read at least this share of the robot's weight (a load between the corner sensors "
+        "is unseen)."
+    )
     attitude_kp_rad_s: PositiveReal = Field(description="Attitude estimator: accelerometer gain [rad/s].")
     attitude_ki_rad_s2: NonNegativeReal = Field(description="Attitude estimator: gyro bias gain [rad/s²].")
     max_sensor_force_N: PositiveReal = Field(
