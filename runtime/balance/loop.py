@@ -122,6 +122,7 @@ class BalanceLoop:
         self._right_from_left = np.zeros(3)
         self._force = np.zeros(2)
         self._twist = np.zeros(6)
+        self._relative = np.zeros(3)
         self._relative_rate = np.zeros(3)
         self._table = 0
 
@@ -200,35 +201,28 @@ class BalanceLoop:
         self.tilt = tilt
         kin = self.kinematics
         kin.update(state.q_rad, state.qd_rad_s)
-        wx, wy, wz = (float(v) for v in state.gyro_rad_s)
-        com = kin.position_com_in_base_m
-        rate = self._relative_rate
+        wx, wy, wz = state.gyro_rad_s.tolist()
+        com, relative, rate = kin.position_com_in_base_m, self._relative, self._relative_rate
         for j, leg in enumerate(kin.legs):
-            relative = com - leg.position_sole_in_base_m
-            rx, ry, rz = float(relative[0]), float(relative[1]), float(relative[2])
-            np.subtract(kin.velocity_com_in_base_m_s, leg.velocity_sole_in_base_m_s, out=rate)
-            rate[0] += wy * rz - wz * ry  # ω × r: the torso's rotation moves the CoM over the sole
-            rate[1] += wz * rx - wx * rz
-            rate[2] += wx * ry - wy * rx
-            level = tilt @ relative
-            level_rate = tilt @ rate
-            rotation = tilt @ leg.rotation_sole_to_base
-            yaw = math.atan2(rotation[1, 0], rotation[0, 0])
+            np.subtract(com, leg.position_sole_in_base_m, out=relative)
+            rx, ry, rz = relative.tolist()
+            vx, vy, vz = (kin.velocity_com_in_base_m_s - leg.velocity_sole_in_base_m_s).tolist()
+            # ω × r: the torso's rotation moves the CoM over the sole
+            rate[:] = (vx + wy * rz - wz * ry, vy + wz * rx - wx * rz, vz + wx * ry - wy * rx)
+            lx, ly, lz = (tilt @ relative).tolist()
+            ux, uy, _ = (tilt @ rate).tolist()
+            hx, hy = (tilt[:2] @ leg.rotation_sole_to_base[:, 0]).tolist()  # the sole's x axis, level
+            yaw = math.atan2(hy, hx)
             c, s = math.cos(yaw), math.sin(yaw)
             self._yaw[j] = yaw
-            self._com[j] = (c * level[0] + s * level[1], -s * level[0] + c * level[1], level[2])
-            self._rate[j] = (c * level_rate[0] + s * level_rate[1], -s * level_rate[0] + c * level_rate[1])
+            self._com[j] = (c * lx + s * ly, -s * lx + c * ly, lz)
+            self._rate[j] = (c * ux + s * uy, -s * ux + c * uy)
         self._right_from_left[:] = tilt @ (
             kin.legs[1].position_sole_in_base_m - kin.legs[0].position_sole_in_base_m
         )
-        forces = state.foot_force_N
+        forces = state.foot_force_N.tolist()
         for j in range(2):
-            self._force[j] = (
-                float(forces[4 * j])
-                + float(forces[4 * j + 1])
-                + float(forces[4 * j + 2])
-                + float(forces[4 * j + 3])
-            )
+            self._force[j] = forces[4 * j] + forces[4 * j + 1] + forces[4 * j + 2] + forces[4 * j + 3]
             self.contacts.update(j, self._force[j])
 
     def _corrections(self, plan: BalancePlan, k: int, q_d: np.ndarray, qd_d: np.ndarray) -> None:
@@ -291,14 +285,23 @@ class BalanceLoop:
         np.add(self.fade * self.compliant_kd, (1.0 - self.fade) * self.stiff_kd, out=self.kd)
 
     def _sensor_fault(self, state: RobotState) -> str | None:
-        """What is wrong with the sensors the stabilizer reads, or None."""
+        """What is wrong with the sensors the stabilizer reads, or None (one vectorised check per
+        sensor in the usual case, the readings walked one by one only to name a fault)."""
         limit = self.config.max_sensor_force_N
+        forces, rate = state.foot_force_N, self.config.max_tilt_rate_rad_s
+        if (  # NaN fails every comparison, so these also catch non-finite readings
+            forces.min() >= 0.0
+            and forces.max() <= limit
+            and np.abs(state.gyro_rad_s).max() <= rate
+            and np.isfinite(state.accel_m_s2).all()
+            and np.isfinite(state.q_rad).all()
+        ):
+            return None
         for index, value in enumerate(state.foot_force_N):
             f = float(value)
             if not math.isfinite(f) or f < 0.0 or f > limit:
                 side = SIDES[index // 4]
                 return f"{side} foot force sensor {index % 4} reads {f:.6g} N (expected 0 to {limit:g})"
-        rate = self.config.max_tilt_rate_rad_s
         for value in state.gyro_rad_s:
             if not abs(float(value)) <= rate:
                 return f"IMU gyro reads {float(value):.6g} rad/s (expected within ±{rate:g})"
