@@ -13,7 +13,11 @@ whose joints are compliant (low PD gains plus the inverse-dynamics feed-forward)
   leak), the rest and all of it in single support moves the loaded feet's centres of pressure,
   through ankle torques Δτ_pitch = f Δp_x, Δτ_roll = −f Δp_y, kept inside each sole by a margin.
 - Touchdown: a foot planned down that feels no load keeps reaching down (at a rate, to a limit); a
-  swinging foot that meets the ground early stays where it met it and takes load at once.
+  swinging foot that meets the ground early stays where it met it (at its measured height above the
+  stance sole) and takes load from the load-split control.
+- Sensor trust: while the feet read less than a share of the weight (a load between the corner
+  sensors), the load split is not integrated, no foot keeps reaching, and the plan's split of the
+  weight stands in for the readings.
 - Stepping: in single support, the DCM error predicted at the planned touchdown with the stance CoP
   saturated, e_T = Δp_sat + (e − Δp_sat) exp(ω T), beyond what the next double support absorbs moves
   the swing foot's landing by the excess (rate- and range-limited, never closer to the stance foot
