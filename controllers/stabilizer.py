@@ -13,8 +13,8 @@ whose joints are compliant (low PD gains plus the inverse-dynamics feed-forward)
   leak), the rest and all of it in single support moves the loaded feet's centres of pressure,
   through ankle torques Δτ_pitch = f Δp_x, Δτ_roll = −f Δp_y, kept inside each sole by a margin.
 - Touchdown: a foot planned down that feels no load keeps reaching down (at a rate, to a limit); a
-  swinging foot that meets the ground early stays where it met it (at its measured height above the
-  stance sole) and takes load from the load-split control.
+  swinging foot that meets the ground early stays where it met it (at the height above the stance
+  sole it was commanded to then) and takes load from the load-split control.
 - Sensor trust: while the feet read less than a share of the weight (a load between the corner
   sensors), the load split is not integrated, no foot keeps reaching, and the plan's split of the
   weight stands in for the readings.
@@ -136,7 +136,7 @@ class Stabilizer:
         """Planned position when it met the ground (its offset then cancels the planned motion)."""
         self.landed_offset_m = np.zeros((2, 2))
         self.landed_height_m = [0.0, 0.0]
-        """Measured height of a landed foot's sole above the stance sole when it met the ground [m]."""
+        """A landed foot's commanded height above the stance sole when it met the ground [m]."""
         self.was_planned_down = [True, True]
         self.touched = [True, True]
         """The foot has met the ground since it was last planned down."""
@@ -169,7 +169,7 @@ class Stabilizer:
         """One period. Measured: the CoM relative to each sole in its level heading frame (2, 3) [m]
         and its horizontal rate (2, 2) [m/s], each sole's heading in the level frame (2,) [rad], the
         right sole's position from the left one in the level frame (x, y) [m], each foot's normal force
-        (2,) [N] and detected contact; `plan` the table's row. `right_sole_from_left_m` is (x, y, z) [m]."""
+        (2,) [N] and detected contact; `plan` the table's row."""
         g = self.gains
         o = self.offset_m
         share = plan.right_share
@@ -200,7 +200,7 @@ class Stabilizer:
         self._ankles(dpx, dpy, load, loaded, plan)
         both_down = (plan.contact[0] or self.landed[0]) and (plan.contact[1] or self.landed[1])
         self._load_split(target_share, force_N, bool(both_down) and trusted)
-        self._touchdown(in_contact, trusted, float(right_sole_from_left_m[2]), plan)
+        self._touchdown(in_contact, trusted, plan)
         if plan.contact[0] != plan.contact[1]:
             self._step(error, plan)
         for j in range(2):
@@ -281,14 +281,11 @@ class Stabilizer:
             self.leg_difference_m + self.dt * rate, -g.max_leg_difference_m, g.max_leg_difference_m
         )
 
-    def _touchdown(
-        self, in_contact: tuple[bool, bool], trusted: bool, right_above_left_m: float, plan: PlanRow
-    ) -> None:
+    def _touchdown(self, in_contact: tuple[bool, bool], trusted: bool, plan: PlanRow) -> None:
         """Late touchdown: keep reaching down while the sensors account for the weight (`trusted`:
         else the foot already carries the load they miss); early touchdown: stay where the ground
-        was met (its measured height above the stance sole, `right_above_left_m` for the right foot
-        [m]), the load then coming from the load-split control rather than from a leg pressed below
-        the ground."""
+        was met (at the height above the stance sole it was commanded to then), the load then
+        coming from the load-split control rather than from a leg pressed toward the plan's floor."""
         g = self.gains
         for j in range(2):
             planned = bool(plan.contact[j])
@@ -315,7 +312,8 @@ class Stabilizer:
                 self.landed[j] = self.touched[j] = True
                 self.landed_at_m[j] = plan.sole_position_m[j, :2]
                 self.landed_offset_m[j] = self.offset_m[j]
-                self.landed_height_m[j] = right_above_left_m if j == 1 else -right_above_left_m
+                commanded = float(plan.sole_position_m[j, 2] - plan.sole_position_m[1 - j, 2])
+                self.landed_height_m[j] = commanded + self.height_m[j] - self.height_m[1 - j]
             if self.landed[j]:
                 # hold the foot where it met the ground: cancel the planned motion since then
                 self.offset_m[j] = self.landed_offset_m[j] - (

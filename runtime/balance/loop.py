@@ -119,7 +119,7 @@ class BalanceLoop:
         self._com = np.zeros((2, 3))
         self._rate = np.zeros((2, 2))
         self._yaw = np.zeros(2)
-        self._right_from_left = np.zeros(3)
+        self._right_from_left = np.zeros(2)
         self._force = np.zeros(2)
         self._twist = np.zeros(6)
         self._relative = np.zeros(3)
@@ -217,9 +217,9 @@ class BalanceLoop:
             self._yaw[j] = yaw
             self._com[j] = (c * lx + s * ly, -s * lx + c * ly, lz)
             self._rate[j] = (c * ux + s * uy, -s * ux + c * uy)
-        self._right_from_left[:] = tilt @ (
-            kin.legs[1].position_sole_in_base_m - kin.legs[0].position_sole_in_base_m
-        )
+        self._right_from_left[:] = (
+            tilt @ (kin.legs[1].position_sole_in_base_m - kin.legs[0].position_sole_in_base_m)
+        )[:2]
         forces = state.foot_force_N.tolist()
         for j in range(2):
             self._force[j] = forces[4 * j] + forces[4 * j + 1] + forces[4 * j + 2] + forces[4 * j + 3]

@@ -1,5 +1,5 @@
 """The stabilizer's touchdown handling against closed forms: a foot that lands early is held at the
-height it was measured at, and a foot planned down does not keep reaching while the force sensors
+height it was commanded to when it met the ground, and a foot planned down does not keep reaching while the force sensors
 miss part of the weight."""
 
 from __future__ import annotations
@@ -58,13 +58,12 @@ def _update(
     row: PlanRow,
     force_N: tuple[float, float],
     right_in_contact: bool,
-    right_above_left_m: float,
 ) -> None:
     stabilizer.update(
         COM_IN_SOLE_M,
         np.zeros((2, 2)),
         np.zeros(2),
-        np.array([0.0, -WIDTH_M, right_above_left_m]),
+        np.array([0.0, -WIDTH_M]),
         np.array(force_N),
         (True, right_in_contact),
         row,
@@ -78,19 +77,19 @@ def _commanded_right_above_left_m(stabilizer: Stabilizer, row: PlanRow) -> float
     return planned + float(offset[1, 2] - offset[0, 2])
 
 
-def test_a_foot_that_lands_early_is_held_at_the_height_it_was_measured_at() -> None:
+def test_a_foot_that_lands_early_is_held_at_the_height_it_was_commanded_to_then() -> None:
     stabilizer = Stabilizer(GAINS, PERIOD_S)
     weight = MASS_KG * GRAVITY_M_S2
     for _ in range(100):  # swinging through the air
-        _update(stabilizer, _row(False, 0.03, 0.6), (weight, 0.0), False, 0.03)
-    box_m = 0.010
-    # it meets a 10 mm box while it is still planned 4 mm above the floor, then the plan goes on down
-    for planned_m in (0.004, 0.003, 0.002, 0.001):
-        _update(stabilizer, row := _row(False, planned_m, 0.9), (weight - 60.0, 60.0), True, box_m)
+        _update(stabilizer, _row(False, 0.03, 0.6), (weight, 0.0), False)
+    met_m = 0.004
+    # it meets the ground (a box) while planned 4 mm above the floor, then the plan goes on down
+    for planned_m in (met_m, 0.003, 0.002, 0.001):
+        _update(stabilizer, row := _row(False, planned_m, 0.9), (weight - 60.0, 60.0), True)
         assert stabilizer.landed[1]
         # the load-split control then lengthens the leg by its leg-length difference, nothing else
         held_m = _commanded_right_above_left_m(stabilizer, row) - stabilizer.leg_difference_m
-        assert abs(held_m - box_m) < 1e-12
+        assert abs(held_m - met_m) < 1e-12
 
 
 def test_a_foot_planned_down_reaches_only_while_the_sensors_account_for_the_weight() -> None:
@@ -98,7 +97,7 @@ def test_a_foot_planned_down_reaches_only_while_the_sensors_account_for_the_weig
     periods = 50
     for left_N, expected_m in ((weight, -periods * GAINS.reach_rate_m_s * PERIOD_S), (0.5 * weight, 0.0)):
         stabilizer = Stabilizer(GAINS, PERIOD_S)
-        _update(stabilizer, _row(False, 0.02, 0.5), (weight, 0.0), False, 0.02)  # a swing
+        _update(stabilizer, _row(False, 0.02, 0.5), (weight, 0.0), False)  # a swing
         for _ in range(periods):  # the right foot planned down, its sensors reading nothing
-            _update(stabilizer, _row(True, 0.0, 1.0), (left_N, 0.0), False, 0.0)
+            _update(stabilizer, _row(True, 0.0, 1.0), (left_N, 0.0), False)
         assert abs(stabilizer.height_m[1] - expected_m) < 1e-12, left_N
