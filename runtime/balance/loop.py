@@ -288,8 +288,9 @@ class BalanceLoop:
         np.add(self.fade * self.compliant_kd, (1.0 - self.fade) * self.stiff_kd, out=self.kd)
 
     def _sensor_fault(self, state: RobotState) -> str | None:
-        """What is wrong with the sensors the stabilizer reads, or None (one vectorised check per
-        sensor in the usual case, the readings walked one by one only to name a fault)."""
+        """What is wrong with the sensors the stabilizer reads, or None: a reading out of range (one
+        vectorised check per sensor in the usual case, the readings walked one by one only to name a
+        fault), else one stuck for too long (`StuckSensors`)."""
         limit = self.config.max_sensor_force_N
         forces, rate = state.foot_force_N, self.config.max_tilt_rate_rad_s
         if (  # NaN fails every comparison, so these also catch non-finite readings
@@ -299,7 +300,7 @@ class BalanceLoop:
             and np.isfinite(state.accel_m_s2).all()
             and np.isfinite(state.q_rad).all()
         ):
-            return None
+            return self.stuck.check(state)
         for index, value in enumerate(state.foot_force_N):
             f = float(value)
             if not math.isfinite(f) or f < 0.0 or f > limit:
