@@ -4,30 +4,42 @@ what the table feeds forward, so a plan that asks more than a motor gives fails 
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Callable
+
 import numpy as np
 
 from gaitlab.analysis import GaitAnalysis
-from gaitlab.checks.result import CheckResult, Status, ratio_at_most_one, where
+from gaitlab.checks.result import CheckResult, Status, Where, ratio_at_most_one, where
 from gaitlab.contact import PlannedContact, planned_contact
 from gaitlab.model.dynamics import motor_torque_ratio
+from runtime.robot.model import Robot
+
+
+def joint_position_result(
+    robot: Robot, q_rad: np.ndarray, where_of: Callable[[int, str], Where]
+) -> CheckResult:
+    """`joint_position_limits` of the joint angles `q_rad` (samples × joints) [rad]: the smallest distance
+    to a limit (a NaN angle counts as beyond it); `where_of(k, detail)` places sample k."""
+    room = np.minimum(q_rad - robot.limits.lower_rad, robot.limits.upper_rad - q_rad)
+    row, column = np.unravel_index(int(np.argmin(np.where(np.isnan(room), -np.inf, room))), room.shape)
+    k, j = int(row), int(column)
+    return CheckResult(
+        "joint_position_limits",
+        Status.PASS if np.all(room >= 0) else Status.FAIL,
+        float(room[k, j]),
+        0.0,
+        "rad",
+        where_of(k, f"{robot.joint_names[j]} at {np.degrees(q_rad[k, j]):.1f} deg"),
+        "distance to the nearest joint position limit",
+    )
 
 
 def limit_checks(analysis: GaitAnalysis, required_margin_m: float) -> list[CheckResult]:
     """`joint_position_limits` and `joint_velocity_limits`."""
     robot, ik = analysis.robot, analysis.ik
-    room = np.minimum(ik.q_rad - robot.limits.lower_rad, robot.limits.upper_rad - ik.q_rad)
-    row, column = np.unravel_index(int(np.argmin(np.where(np.isnan(room), -np.inf, room))), room.shape)
-    k, j = int(row), int(column)
     return [
-        CheckResult(
-            "joint_position_limits",
-            Status.PASS if np.all(room >= 0) else Status.FAIL,
-            float(room[k, j]),
-            0.0,
-            "rad",
-            where(analysis, k, f"{robot.joint_names[j]} at {np.degrees(ik.q_rad[k, j]):.1f} deg"),
-            "distance to the nearest joint position limit",
-        ),
+        joint_position_result(robot, ik.q_rad, functools.partial(where, analysis)),
         ratio_at_most_one(
             analysis,
             "joint_velocity_limits",

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gaitlab.checks.limits import joint_position_result
 from gaitlab.checks.result import CheckResult, GaitReport, Status, Where, worst_ratio
 from gaitlab.model.dynamics import motor_torque_ratio
 from gaitlab.motion.contact_dynamics import ContactTorques
@@ -56,18 +57,8 @@ def motion_checks(analysis: MotionAnalysis) -> GaitReport:
     robot, samples, contact = analysis.robot, analysis.samples, analysis.contact
     limits = robot.limits
     where_of = functools.partial(_where, analysis)
-    room = np.minimum(samples.q_rad - limits.lower_rad, limits.upper_rad - samples.q_rad)
-    k, j = (int(i) for i in np.unravel_index(int(np.argmin(room)), room.shape))
     results = [
-        CheckResult(
-            "joint_position_limits",
-            Status.PASS if room[k, j] >= 0 else Status.FAIL,
-            float(room[k, j]),
-            0.0,
-            "rad",
-            _where(analysis, k, f"{robot.joint_names[j]} at {np.degrees(samples.q_rad[k, j]):.1f} deg"),
-            "distance to the nearest joint position limit",
-        ),
+        joint_position_result(robot, samples.q_rad, where_of),
         worst_ratio(
             "joint_velocity_limits",
             np.abs(samples.qd_rad_s) / limits.velocity_rad_s,
