@@ -267,6 +267,7 @@ class Episode:
             self.odometry(primitive)
             if primitive.kick_foot is not None:
                 self.kicks_played += 1
+                self.world_model.kicked(self.time_s)
                 self.strategy.notify_kicked()
         self._timed("tables", started)
         if ended is None:

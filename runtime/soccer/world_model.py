@@ -213,6 +213,14 @@ class WorldModel:
         self.last_ball_seen_s = -math.inf
         self.last_ball_missed_s = time_s
 
+    def kicked(self, time_s: float) -> None:
+        """A kick table ended at `time_s` [s]: the ball it struck (or nudged) is no longer where the own
+        estimate put it, at the foot, so forget that estimate and every sighting before the kick (as
+        `missed_ball`). Only a ball seen after the kick (by this robot or a team-mate) is kicked again;
+        the estimate at the foot is out of view while the head looks where the kick should send the
+        ball, so it would never be missed and the robot would kick at it again and again."""
+        self.missed_ball(time_s)
+
     def predict(self, time_s: float) -> None:
         """Advance the clock and the ball filter to `time_s` [s]."""
         self.time_s = max(self.time_s, time_s)

@@ -16,6 +16,7 @@ from runtime.maths.rotations import rpy_of_quat_wxyz
 from runtime.sim.episode import STATIC_BALL
 from runtime.soccer.field import RobotPose, load_field
 from runtime.soccer.localization import ParticleFilter
+from runtime.soccer.strategy import State, Strategy, snapshot_from_world_model
 from runtime.soccer.team_message import (
     MESSAGE_SIZE,
     BadChecksumError,
@@ -32,6 +33,7 @@ from runtime.soccer.team_message import (
     encode,
 )
 from runtime.soccer.world_model import BallFilter, BallFilterParameters, WorldModel
+from tests.runtime.test_strategy import PRIMITIVES
 
 FIELD = "robocup_2012_adult"
 
@@ -265,3 +267,34 @@ def test_a_team_mates_ball_seen_before_the_robot_missed_it_is_ignored() -> None:
     )  # at 10.3 s
     ball = world.ball()
     assert ball is not None and not ball.seen_by_self and ball.position_m[0] == pytest.approx(3.0)
+
+
+def test_a_kicked_ball_not_seen_since_the_kick_is_not_kicked_again() -> None:
+    """Issue 17, team episode 1 (seed 1): robot 0 kicked with its right foot at a ball it had last seen
+    at its foot; the ball rolled 1 m, the head looked where the kick should have sent it (1.6 m), so the
+    estimate at the foot was neither seen nor missed in view and the robot kicked at it 19 times. After
+    `kicked` only a sighting made after the kick (its own or a team-mate's) is a ball to play."""
+    pose = RobotPose(2.65, -0.29, math.radians(8.0))
+    world = _world(pose)
+    strategy = Strategy(PRIMITIVES)
+    world.observe_ball(strategy.kick_point("right"), 74.6)
+    assert strategy.decide(snapshot_from_world_model(world)).table == "kick_right"  # the situation
+    strategy.notify_kicked()
+    world.kicked(79.3)
+    world.predict(79.4)  # the frame after the kick: no ball, the estimate at the foot out of view
+    foot_m = np.array([2.91, -0.38])
+    world.ingest(  # the team-mate saw it at the foot before the kick (74.0 s): no evidence
+        _message(sequence=50, ball_x_m=foot_m[0], ball_y_m=foot_m[1], ball_vx_m_s=0.0, ball_age_s=5.5),
+        received_s=79.5,
+    )
+    world.predict(79.5)
+    assert world.ball() is None
+    assert strategy.decide(snapshot_from_world_model(world)).state is State.SEARCH
+    world.ingest(  # ... and where it lies after the kick (79.8 s)
+        _message(sequence=51, ball_x_m=3.61, ball_y_m=-0.55, ball_vx_m_s=0.0, ball_age_s=0.2),
+        received_s=80.0,
+    )
+    ball = world.ball()
+    assert ball is not None and not ball.seen_by_self
+    assert ball.position_m == pytest.approx([3.61, -0.55])
+    assert strategy.decide(snapshot_from_world_model(world)).table not in ("kick_left", "kick_right")
