@@ -8,6 +8,7 @@ import os
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -50,3 +51,19 @@ def run_gaitlab(
         timeout=timeout_s,
         check=False,
     )
+
+
+def run_episodes(tables: Path, figures: Path, count: int, *options: str) -> list[dict[str, Any]]:
+    """`gaitlab episodes` of `count` seeded starts on 2 workers with `options`, its output printed; the
+    episodes of its `--json` file `figures`. Exit 1 (a fall or an own goal) is a result, not an error."""
+    done = run_gaitlab(
+        "episodes", "--tables", str(tables), "--count", str(count), "--jobs", "2", *options,
+        "--json", str(figures), timeout_s=3600,
+    )  # fmt: skip
+    assert done.returncode in (0, 1), done.stderr[-3000:]
+    # imported here: tests/runtime use this module too, and they never load the offline side
+    from gaitlab.strict_json import loads_strict
+
+    print(f"\n{' '.join(options)}\n{done.stdout}")
+    episodes: list[dict[str, Any]] = loads_strict(figures.read_text())["episodes"]
+    return episodes

@@ -16,23 +16,13 @@ from typing import Any
 
 import numpy as np
 
-from gaitlab.strict_json import loads_strict
-from tests.rendering import run_gaitlab
+from tests.rendering import run_episodes
 
 EPISODES = 10
 
 
 def _run(soccer_tables: Path, folder: Path, robots: int) -> list[dict[str, Any]]:
-    figures = folder / f"episodes_{robots}.json"
-    done = run_gaitlab(
-        "episodes", "--tables", str(soccer_tables), "--count", str(EPISODES), "--jobs", "2",
-        "--robots", str(robots), "--json", str(figures),
-        timeout_s=3600,
-    )  # fmt: skip
-    assert done.returncode in (0, 1), done.stderr[-3000:]
-    print(f"\n--robots {robots}\n{done.stdout}")
-    episodes: list[dict[str, Any]] = loads_strict(figures.read_text())["episodes"]
-    return episodes
+    return run_episodes(soccer_tables, folder / f"episodes_{robots}.json", EPISODES, "--robots", str(robots))
 
 
 def test_two_robots_score_as_often_as_one_and_faster(soccer_tables: Path, tmp_path: Path) -> None:

@@ -15,8 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from gaitlab.strict_json import loads_strict
-from tests.rendering import run_gaitlab
+from tests.rendering import run_episodes
 
 EPISODES = 10
 FRAME_RATE_HZ = 10.0
@@ -26,16 +25,9 @@ FOCAL_LENGTH_PX = 283.0
 
 
 def _run(soccer_tables: Path, folder: Path, rate: float) -> list[dict[str, Any]]:
-    figures = folder / f"episodes_{rate:g}.json"
-    done = run_gaitlab(
-        "episodes", "--tables", str(soccer_tables), "--count", str(EPISODES), "--jobs", "2",
-        "--frame-rate", str(rate), "--json", str(figures),
-        timeout_s=3600,
-    )  # fmt: skip
-    assert done.returncode in (0, 1), done.stderr[-3000:]
-    print(f"\n--frame-rate {rate:g}\n{done.stdout}")
-    episodes: list[dict[str, Any]] = loads_strict(figures.read_text())["episodes"]
-    return episodes
+    return run_episodes(
+        soccer_tables, folder / f"episodes_{rate:g}.json", EPISODES, "--frame-rate", str(rate)
+    )
 
 
 def _tracking(episodes: list[dict[str, Any]]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
