@@ -186,7 +186,7 @@
     <child link="left_thigh"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.74533" upper="0.523599" effort="31.08" velocity="9.22581"/>
+    <limit lower="-2.3561944902" upper="0.523599" effort="31.08" velocity="9.22581"/>
   </joint>
   <link name="left_shank">
     <inertial>
@@ -208,7 +208,7 @@
     <child link="left_shank"/>
     <origin xyz="0 0 -0.29" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0" upper="2.26893" effort="40.2264" velocity="6.66999"/>
+    <limit lower="0" upper="2.6179938780" effort="40.2264" velocity="6.66999"/>
   </joint>
   <link name="left_ankle_link">
     <inertial>
@@ -324,7 +324,7 @@
     <child link="right_thigh"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.74533" upper="0.523599" effort="31.08" velocity="9.22581"/>
+    <limit lower="-2.3561944902" upper="0.523599" effort="31.08" velocity="9.22581"/>
   </joint>
   <link name="right_shank">
     <inertial>
@@ -346,7 +346,7 @@
     <child link="right_shank"/>
     <origin xyz="0 0 -0.29" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0" upper="2.26893" effort="40.2264" velocity="6.66999"/>
+    <limit lower="0" upper="2.6179938780" effort="40.2264" velocity="6.66999"/>
   </joint>
   <link name="right_ankle_link">
     <inertial>

@@ -64,9 +64,9 @@ def write(tmp_path: Path, text: str) -> Path:
         ),
         (
             "knee: 60,",
-            "knee: 140,",
-            "knee: 140",
-            "keyframes[1].symmetric_deg.knee: left_knee: expected an angle within [0.0, 130.0] deg, found 140.0",
+            "knee: 160,",
+            "knee: 160",
+            "keyframes[1].symmetric_deg.knee: left_knee: expected an angle within [0.0, 150.0] deg, found 160.0",
         ),
         (
             "    duration_s: 1.0\n",

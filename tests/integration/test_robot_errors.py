@@ -102,7 +102,7 @@ def test_unknown_motor(robot_copy: Path, capsys: pytest.CaptureFixture[str]) -> 
 
 def test_effort_that_disagrees_with_the_motor(robot_copy: Path, capsys: pytest.CaptureFixture[str]) -> None:
     urdf = robot_copy / "tulip.urdf"
-    _edit(urdf, 'upper="2.26893" effort="40.2264"', 'upper="2.26893" effort="80"')
+    _edit(urdf, 'upper="2.6179938780" effort="40.2264"', 'upper="2.6179938780" effort="80"')
     err = _refused(robot_copy, capsys)
     assert (
         "joint[left_knee].limit.effort: expected 40.23 (derived from robot.yaml motor and gear), found 80"
