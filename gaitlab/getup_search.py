@@ -190,7 +190,154 @@ FACE_DOWN_PIKE = Template(
     ),
 )
 
-TEMPLATES = {"face_up": FACE_UP, "face_down": FACE_DOWN, "face_down_pike": FACE_DOWN_PIKE}
+FEET = ["left_foot", "right_foot"]
+ARMS_AND_FEET = ["left_arm", "right_arm", *FEET]
+
+FACE_UP_CRAB = Template(
+    name="getup_face_up",
+    starts_from="face_up",
+    start="FACE_UP",
+    keyframes=(
+        {"name": "lying", "torso_rpy_deg": [0, -90, 0], "contacts": ["torso", *FEET]},
+        {
+            "name": "sit up",
+            "duration_s": 1.5,
+            "symmetric_deg": {"hip_pitch": -90, "shoulder_pitch": -90},
+            "torso_rpy_deg": [0, 0, 0],
+            "contacts": ["torso", "left_thigh", "right_thigh", "left_shank", "right_shank", *FEET],
+        },
+        {
+            "name": "arms back",
+            "duration_s": 1.0,
+            "symmetric_deg": {"hip_pitch": -90, "shoulder_pitch": 35},
+            "contacts": ["torso", "left_thigh", "right_thigh", "left_shank", "right_shank", *FEET],
+        },
+        {
+            "name": "feet in",
+            "duration_s": 1.5,
+            "symmetric_deg": {"hip_pitch": -135, "knee": 110, "ankle_pitch": -50, "shoulder_pitch": 35},
+            "contacts": ["torso", *FEET],
+        },
+        {
+            "name": "lean back onto the hands",
+            "duration_s": 1.0,
+            "symmetric_deg": {"hip_pitch": -105, "knee": 110, "ankle_pitch": -50, "shoulder_pitch": 30},
+            "torso_rpy_deg": [0, -30, 0],
+            "contacts": ["torso", *ARMS_AND_FEET],
+        },
+        {
+            "name": "crab",
+            "duration_s": 2.0,
+            "symmetric_deg": {"hip_pitch": 30, "knee": 110, "ankle_pitch": -60, "shoulder_pitch": 80},
+            "torso_rpy_deg": [0, -80, 0],
+            "contacts": ARMS_AND_FEET,
+        },
+        {
+            "name": "crab forward",
+            "symmetric_deg": {"hip_pitch": 10, "knee": 150, "ankle_pitch": -60, "shoulder_pitch": 90},
+            "torso_rpy_deg": [0, -60, 0],
+            "contacts": ARMS_AND_FEET,
+        },
+        {
+            "name": "push off the hands",
+            "symmetric_deg": {"hip_pitch": -40, "knee": 150, "ankle_pitch": -60, "shoulder_pitch": 150},
+            "torso_rpy_deg": [0, -30, 0],
+            "contacts": ARMS_AND_FEET,
+        },
+        {
+            "name": "squat",
+            "symmetric_deg": {"hip_pitch": -125, "knee": 150, "ankle_pitch": -60, "shoulder_pitch": -30},
+            "torso_rpy_deg": [0, 35, 0],
+            "contacts": FEET,
+            "tips": True,
+        },
+        {
+            "name": "standing",
+            "symmetric_deg": {"hip_pitch": -15, "knee": 30, "ankle_pitch": -15, "shoulder_pitch": 0},
+            "torso_rpy_deg": [0, 0, 0],
+            "contacts": FEET,
+        },
+    ),
+    parameters=(
+        Parameter(6, "duration_s", 0.8, 2.0),
+        Parameter(6, "hip_pitch", -20, 30),
+        Parameter(6, "shoulder_pitch", 60, 120),
+        Parameter(6, "torso_pitch", -80, -40),
+        Parameter(7, "duration_s", 0.3, 1.5),
+        Parameter(7, "hip_pitch", -80, 0),
+        Parameter(7, "knee", 120, 150),
+        Parameter(7, "ankle_pitch", -60, -40),
+        Parameter(7, "shoulder_pitch", 60, 175),
+        Parameter(7, "torso_pitch", -60, 0),
+        Parameter(8, "duration_s", 0.3, 1.5),
+        Parameter(8, "hip_pitch", -135, -90),
+        Parameter(8, "knee", 120, 150),
+        Parameter(8, "ankle_pitch", -60, -40),
+        Parameter(8, "shoulder_pitch", -120, 60),
+        Parameter(8, "torso_pitch", 0, 50),
+        Parameter(9, "duration_s", 1.0, 3.0),
+    ),
+)
+
+FACE_DOWN_STOOP = Template(
+    name="getup_face_down",
+    starts_from="face_down",
+    start="FACE_DOWN",
+    keyframes=(
+        {"name": "lying", "torso_rpy_deg": [0, 90, 0], "contacts": ["torso", *FEET]},
+        {
+            "name": "knees under the chest",
+            "symmetric_deg": {"hip_pitch": -135, "knee": 150, "ankle_pitch": 0, "shoulder_pitch": 0},
+            "torso_rpy_deg": [0, 110, 0],
+            "contacts": ["torso", "head", "left_shank", "right_shank"],
+        },
+        {
+            "name": "legs straight",
+            "symmetric_deg": {"hip_pitch": -135, "knee": 0, "ankle_pitch": 15, "shoulder_pitch": -60},
+            "torso_rpy_deg": [0, 120, 0],
+            "contacts": ["head", *FEET],
+        },
+        {
+            "name": "squat back onto the feet",
+            "symmetric_deg": {"hip_pitch": -135, "knee": 90, "ankle_pitch": -45, "shoulder_pitch": -60},
+            "torso_rpy_deg": [0, 90, 0],
+            "contacts": FEET,
+            "tips": True,
+        },
+        {
+            "name": "standing",
+            "symmetric_deg": {"hip_pitch": -15, "knee": 30, "ankle_pitch": -15, "shoulder_pitch": 0},
+            "torso_rpy_deg": [0, 0, 0],
+            "contacts": FEET,
+        },
+    ),
+    parameters=(
+        Parameter(1, "duration_s", 0.8, 2.0),
+        Parameter(1, "shoulder_pitch", -60, 175),
+        Parameter(1, "ankle_pitch", -60, 40),
+        Parameter(2, "duration_s", 0.3, 1.2),
+        Parameter(2, "hip_pitch", -135, -100),
+        Parameter(2, "knee", 0, 60),
+        Parameter(2, "ankle_pitch", -30, 40),
+        Parameter(2, "shoulder_pitch", -120, 175),
+        Parameter(2, "torso_pitch", 100, 160),
+        Parameter(3, "duration_s", 0.3, 1.5),
+        Parameter(3, "hip_pitch", -135, -90),
+        Parameter(3, "knee", 60, 150),
+        Parameter(3, "ankle_pitch", -60, -20),
+        Parameter(3, "shoulder_pitch", -120, 175),
+        Parameter(3, "torso_pitch", 40, 120),
+        Parameter(4, "duration_s", 1.0, 3.0),
+    ),
+)
+
+TEMPLATES = {
+    "face_up": FACE_UP,
+    "face_up_crab": FACE_UP_CRAB,
+    "face_down": FACE_DOWN,
+    "face_down_pike": FACE_DOWN_PIKE,
+    "face_down_stoop": FACE_DOWN_STOOP,
+}
 
 
 SPEED_SHARE = 0.98

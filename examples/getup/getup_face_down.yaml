@@ -1,29 +1,38 @@
 # yaml-language-server: $schema=../../docs/schemas/keyframes.schema.json
-# DRAFT, fails its checks (docs/getup.md, "Why TULip does not get up yet"): the knees come under the
-# hips within the motors, but no posture of TULip has its chest, hands or knees on the floor with the
-# CoM over its feet, so the move "onto the feet" is a fall that these quasi-static keyframes cannot
-# plan (joint_torque 1.27 of the hip pitch, contact_support, contact_geometry); the runtime refuses
-# the table for its static hip torque.
+# DRAFT, does not stand up (docs/getup.md, "Why TULip does not get up yet"). Knees under the chest,
+# then the legs straight: the stoop (legs straight, torso folded over them at the hips' -135 deg,
+# hands on the floor just in front of the feet), the one posture of TULip found with its CoM over the
+# soles while another part touches the floor. In MuJoCo (PD alone) the knees come under the chest and
+# the straightening legs lift the hips to 0.53 m, but the feet stay where the knees put them, 0.57 m
+# behind the head on the floor (legs leaning back 35-40 deg where the stoop has 15): the
+# CoM is 0.36 m in front of the feet, head and hands carry 44 % of the weight, the hips stop at
+# -117 to -125 deg at their torque limit instead of pulling head and feet together, and
+# lifting the torso lays the robot on its chest again.
 robot: tulip
 motion: keyframes
 name: getup_face_down
-description: Get up from lying face down (draft; fails joint_torque, contact_support, contact_geometry moving onto the feet).
+description: Get up from lying face down through a stoop (draft; does not stand up in MuJoCo).
 starts_from: face_down
 keyframes:
   - name: lying
-    torso_rpy_deg: [0, 91, 0]
+    torso_rpy_deg: [0, 90, 0]
     contacts: [torso, left_foot, right_foot]
-  - name: knees under
+  - name: knees under the chest
     duration_s: 1.5
-    symmetric_deg: {hip_pitch: -100, knee: 129, ankle_pitch: 44}
-    torso_rpy_deg: [0, 115, 0]
-    contacts: [torso, head, left_thigh, right_thigh, left_shank, right_shank]
-  - name: onto the feet
-    duration_s: 1.5
-    symmetric_deg: {hip_pitch: -100, knee: 125, ankle_pitch: -60, shoulder_pitch: -60}
-    torso_rpy_deg: [0, 30, 0]
+    symmetric_deg: {hip_pitch: -135, knee: 150, ankle_pitch: 0, shoulder_pitch: 0}
+    torso_rpy_deg: [0, 110, 0]
+    contacts: [torso, head, left_shank, right_shank]
+  - name: legs straight
+    duration_s: 0.6
+    symmetric_deg: {hip_pitch: -135, knee: 0, ankle_pitch: 15, shoulder_pitch: -60}
+    torso_rpy_deg: [0, 120, 0]
+    contacts: [head, left_foot, right_foot]
+  - name: lift the torso
+    duration_s: 2.0
+    symmetric_deg: {hip_pitch: -90, knee: 40, ankle_pitch: -10, shoulder_pitch: -60}
+    torso_rpy_deg: [0, 60, 0]
     contacts: [left_foot, right_foot]
   - name: standing
-    duration_s: 2.5
+    duration_s: 2.0
     symmetric_deg: {hip_pitch: -15, knee: 30, ankle_pitch: -15, shoulder_pitch: 0}
     torso_rpy_deg: [0, 0, 0]

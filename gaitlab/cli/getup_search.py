@@ -31,7 +31,7 @@ def register(commands: Subcommands) -> None:
     )
     search.add_argument(
         "--motion",
-        choices=["face_up", "face_down", "face_down_pike"],
+        choices=["face_up", "face_up_crab", "face_down", "face_down_pike", "face_down_stoop"],
         default="face_up",
         help="which template",
     )
