@@ -7,7 +7,9 @@
 # behind the head on the floor (legs leaning back 35-40 deg where the stoop has 15): the
 # CoM is 0.36 m in front of the feet, head and hands carry 44 % of the weight, the hips stop at
 # -117 to -125 deg at their torque limit instead of pulling head and feet together, and
-# lifting the torso lays the robot on its chest again.
+# lifting the torso lays the robot on its chest again. gaitlab check: joint_velocity_limits 1.31 (knee,
+# legs straight), joint_torque 1.97 (head pitch carrying the head), contact_support 0.062,
+# contact_geometry 0.30 m; the runtime refuses the table.
 robot: tulip
 motion: keyframes
 name: getup_face_down

@@ -5,7 +5,8 @@
 # the feet in and lifts the pelvis to 0.23 m with 64 % of the weight on the feet, but it rests on its
 # heels, the whole body turned 47 deg back: with the ankles at their -60 deg limit the shanks cannot
 # come over the feet, and the 9.7 N m shoulders cannot push the CoM forward; when the hips flex the
-# robot sits down on its hands and falls back.
+# robot sits down on its hands and falls back. gaitlab check: joint_torque 1.54 (shoulder, hands
+# behind), contact_geometry 0.37 m; the runtime refuses the table.
 robot: tulip
 motion: keyframes
 name: getup_face_up
