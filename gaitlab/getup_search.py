@@ -55,6 +55,15 @@ class Template:
         return np.clip(x, [p.low for p in self.parameters], [p.high for p in self.parameters])
 
 
+FEET = ["left_foot", "right_foot"]
+STANDING = {
+    "name": "standing",
+    "symmetric_deg": {"hip_pitch": -15, "knee": 30, "ankle_pitch": -15, "shoulder_pitch": 0},
+    "torso_rpy_deg": [0, 0, 0],
+    "contacts": FEET,
+}
+"""The last keyframe of every template: the standing posture of `robot.yaml`."""
+
 FACE_UP = Template(
     name="getup_face_up",
     starts_from="face_up",
@@ -79,12 +88,7 @@ FACE_UP = Template(
             "contacts": ["left_foot", "right_foot"],
             "tips": True,
         },
-        {
-            "name": "standing",
-            "symmetric_deg": {"hip_pitch": -15, "knee": 30, "ankle_pitch": -15, "shoulder_pitch": 0},
-            "torso_rpy_deg": [0, 0, 0],
-            "contacts": ["left_foot", "right_foot"],
-        },
+        STANDING,
     ),
     parameters=(
         Parameter(1, "duration_s", 0.4, 1.5),
@@ -124,12 +128,7 @@ FACE_DOWN = Template(
             "contacts": ["left_foot", "right_foot"],
             "tips": True,
         },
-        {
-            "name": "standing",
-            "symmetric_deg": {"hip_pitch": -15, "knee": 30, "ankle_pitch": -15, "shoulder_pitch": 0},
-            "torso_rpy_deg": [0, 0, 0],
-            "contacts": ["left_foot", "right_foot"],
-        },
+        STANDING,
     ),
     parameters=(
         Parameter(1, "duration_s", 0.6, 2.0),
@@ -167,12 +166,7 @@ FACE_DOWN_PIKE = Template(
             "contacts": ["left_foot", "right_foot"],
             "tips": True,
         },
-        {
-            "name": "standing",
-            "symmetric_deg": {"hip_pitch": -15, "knee": 30, "ankle_pitch": -15, "shoulder_pitch": 0},
-            "torso_rpy_deg": [0, 0, 0],
-            "contacts": ["left_foot", "right_foot"],
-        },
+        STANDING,
     ),
     parameters=(
         Parameter(1, "duration_s", 0.6, 2.0),
@@ -190,7 +184,6 @@ FACE_DOWN_PIKE = Template(
     ),
 )
 
-FEET = ["left_foot", "right_foot"]
 ARMS_AND_FEET = ["left_arm", "right_arm", *FEET]
 
 FACE_UP_CRAB = Template(
@@ -251,12 +244,7 @@ FACE_UP_CRAB = Template(
             "contacts": FEET,
             "tips": True,
         },
-        {
-            "name": "standing",
-            "symmetric_deg": {"hip_pitch": -15, "knee": 30, "ankle_pitch": -15, "shoulder_pitch": 0},
-            "torso_rpy_deg": [0, 0, 0],
-            "contacts": FEET,
-        },
+        STANDING,
     ),
     parameters=(
         Parameter(6, "duration_s", 0.8, 2.0),
@@ -304,12 +292,7 @@ FACE_DOWN_STOOP = Template(
             "contacts": FEET,
             "tips": True,
         },
-        {
-            "name": "standing",
-            "symmetric_deg": {"hip_pitch": -15, "knee": 30, "ankle_pitch": -15, "shoulder_pitch": 0},
-            "torso_rpy_deg": [0, 0, 0],
-            "contacts": FEET,
-        },
+        STANDING,
     ),
     parameters=(
         Parameter(1, "duration_s", 0.8, 2.0),
