@@ -1,17 +1,21 @@
-"""Benchmark (`make bench`, 15 minutes of MuJoCo or more on 2 cores; not yet run through): the ZMP excursion of `gaitlab
-retime` against the balance bar, with the stabilizer (docs/balance.md, "Retiming on the stabilizer").
+"""Benchmark (`make bench`; 20-60 minutes of MuJoCo on 2 shared cores): the ZMP excursion of `gaitlab
+retime` the walks survive with the stabilizer, and whether it is the retime default (docs/balance.md,
+"Retiming on the stabilizer").
 
-walk_forward, turn_left and side_step_left retimed at each excursion of `EXCURSIONS_M`, each played
-stabilized as planned (nominal) and under every perturbation of the balance bar at the bar's value
-(one run each). Asserted: at the retime default (`ZMP_EXCURSION_M`) every table walks as planned (2 %,
-no fall) and holds the perturbations it held when the bar was first measured (`HELD`). Reported for
-every excursion: the duration, the speed-up against 29.2 s (issue 14 asks 1.5x on walk_forward) and
-what each run did; a larger excursion that holds `HELD` for all three is a candidate for the default.
+From the default up, each excursion of `EXCURSIONS_M` in turn: walk_forward, turn_left and
+side_step_left retimed at it, each played stabilized as planned (nominal: no fall, no safety event or
+sensor warning, within 2 % of the planned distance or heading) and under each perturbation it held
+when the bar was first measured (`HELD`), at the bar's value, one run each. The survey stops at the
+first excursion where a gait loses one of them. Asserted: the largest excursion that holds (with
+every smaller one holding too) is the retime default `ZMP_EXCURSION_M`, so that the default is the
+measured one. Reported per excursion: the durations, the speed-up of walk_forward against 29.2 s
+and what each run did.
 """
 
 from __future__ import annotations
 
 import math
+import sys
 
 import numpy as np
 
@@ -19,7 +23,7 @@ from gaitlab.executor import LocalExecutor
 from gaitlab.phases.load import load_gait
 from gaitlab.retime.constraints import ZMP_EXCURSION_M
 from gaitlab.retime.gait import retime_gait
-from gaitlab.robustness import BAR, SweepTask, run_sweeps, table_of
+from gaitlab.robustness import BAR, Sweep, SweepTask, run_sweeps, table_of
 from runtime.playback import planned_displacement
 from runtime.sim.playback import play_on_mujoco
 from runtime.table import encode_table
@@ -53,37 +57,53 @@ def _nominal(data: bytes, gait: str) -> tuple[bool, float]:
     return ok, error
 
 
-def test_the_retime_default_holds_the_bar_with_the_stabilizer() -> None:
-    tasks, durations, nominal = [], {}, {}
-    for excursion in EXCURSIONS_M:
-        for gait in HELD:
-            result = retime_gait(
-                load_gait(REPOSITORY / "gaits" / "tulip" / f"{gait}.yaml"), zmp_excursion_m=excursion
-            )
-            assert result.table is not None, result.message
-            name = f"{gait}@{1000 * excursion:g}mm"
-            data = encode_table(result.table)
-            durations[name] = result.retimed_duration_s
-            nominal[name] = _nominal(data, gait)
-            tasks += [SweepTask("tulip", name, data, kind, True, (bar.value,)) for kind, bar in BAR.items()]
-    sweeps = run_sweeps(LocalExecutor(2, start_method="spawn"), tasks)
-    met = {(s.table, s.kind): bool(s.meets_bar) for s in sweeps}
-    print()
-    for excursion in EXCURSIONS_M:
-        holds_all = True
-        for gait, required in HELD.items():
-            name = f"{gait}@{1000 * excursion:g}mm"
-            held = [kind for kind in BAR if met[name, kind]]
-            holds_all &= nominal[name][0] and set(required) <= set(held)
-            speed = f", {TODAY_S / durations[name]:.2f}x of {TODAY_S} s" if gait == "walk_forward" else ""
-            print(
-                f"{name}: {durations[name]:.3f} s{speed}; nominal {'ok' if nominal[name][0] else 'FAILED'} "
-                f"({100 * nominal[name][1]:.1f} % off); holds {', '.join(held) or 'none'}"
-            )
-        print(
-            f"  {1000 * excursion:g} mm: {'holds' if holds_all else 'does not hold'} what 20 mm held, all three"
-        )
+def _progress(done: int, total: int, sweep: Sweep) -> None:
+    point = sweep.points[-1]
+    print(
+        f"  [{done}/{total}] {sweep.table} {sweep.kind} {point.value:g}: {point.reason or 'held'}",
+        file=sys.stderr,
+    )
+
+
+def _holds(excursion: float, executor: LocalExecutor) -> bool:
+    """Retime the three gaits at `excursion`, play them, print what they did: whether all hold `HELD`."""
+    tasks, lines, nominal_ok = [], [], True
     for gait, required in HELD.items():
-        name = f"{gait}@{1000 * ZMP_EXCURSION_M:g}mm"
-        assert nominal[name][0], f"{name} does not walk as planned"
-        assert all(met[name, kind] for kind in required), f"{name} no longer holds {required}"
+        result = retime_gait(
+            load_gait(REPOSITORY / "gaits" / "tulip" / f"{gait}.yaml"), zmp_excursion_m=excursion
+        )
+        assert result.table is not None, result.message
+        name = f"{gait}_at_{1000 * excursion:g}mm"
+        data = encode_table(result.table)
+        ok, error = _nominal(data, gait)
+        nominal_ok &= ok
+        speed = (
+            f", {TODAY_S / result.retimed_duration_s:.2f}x of {TODAY_S} s" if gait == "walk_forward" else ""
+        )
+        lines.append(
+            f"{name}: {result.retimed_duration_s:.3f} s{speed}; nominal {'ok' if ok else 'FAILED'} "
+            f"({100 * error:.2f} % off)"
+        )
+        tasks += [SweepTask("tulip", name, data, kind, True, (BAR[kind].value,)) for kind in required]
+    sweeps = run_sweeps(executor, tasks, _progress)
+    print()
+    for line in lines:
+        print(line)
+    for sweep in sweeps:
+        point = sweep.points[0]
+        print(f"  {sweep.table} {sweep.kind} {point.value:g}: {point.reason or 'held'}")
+    holds = nominal_ok and all(s.meets_bar for s in sweeps)
+    print(f"  {1000 * excursion:g} mm: {'holds' if holds else 'does not hold'} what 20 mm held, all three")
+    return holds
+
+
+def test_the_retime_default_is_the_largest_excursion_that_holds() -> None:
+    executor = LocalExecutor(2, start_method="spawn")
+    largest = None
+    for excursion in EXCURSIONS_M:
+        if not _holds(excursion, executor):
+            break
+        largest = excursion
+    assert largest == ZMP_EXCURSION_M, (
+        f"the survey holds up to {largest} m, the default is {ZMP_EXCURSION_M} m"
+    )
