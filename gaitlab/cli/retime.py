@@ -30,7 +30,8 @@ def register(commands: Subcommands) -> None:
     retime.add_argument(
         "--zmp-margin",
         type=DISTANCE_M,
-        help="ZMP margin every sample must keep [m] (default: the gait's required static margin)",
+        help="ZMP margin every sample must keep [m] (default: the gait's required static margin or the "
+        "robot's required_zmp_margin_m, the larger)",
     )
     retime.add_argument(
         "--zmp-excursion",

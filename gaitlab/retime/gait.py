@@ -380,8 +380,9 @@ def retime_gait(
 ) -> RetimeResult:
     """Retime `gait`: the fastest timing within the limits, checked at `rate_hz`.
 
-    `zmp_margin_m` [m] is the ZMP margin every exported sample must keep (default: the gait's
-    required static margin). The result holds the retimed table (named `<gait>_retimed`) if, and
+    `zmp_margin_m` [m] is the ZMP margin every exported sample must keep (default: the larger of the
+    gait's required static margin and the robot's `required_zmp_margin_m`, which `gaitlab check`'s
+    zmp_margin asks of every sample). The result holds the retimed table (named `<gait>_retimed`) if, and
     only if, every check passes. Raises `RetimeError` for a gait retiming cannot handle (moving
     arms, an unknown `zmp_model`, a dynamic gait).
     """
@@ -392,9 +393,13 @@ def retime_gait(
         raise RetimeError(f"{gait.name}: {DYNAMIC_NOT_RETIMED}")
     if zmp_model not in ("full", "point_mass"):
         raise RetimeError(f"zmp_model: expected 'full' or 'point_mass', found {zmp_model!r}")
-    required = gait.required_static_margin_m if zmp_margin_m is None else float(zmp_margin_m)
-    excursion = ZMP_EXCURSION_M if zmp_excursion_m is None else float(zmp_excursion_m)
     analyser = analyser_for(gait)
+    required = (
+        max(gait.required_static_margin_m, analyser.robot.required_zmp_margin_m)
+        if zmp_margin_m is None
+        else float(zmp_margin_m)
+    )
+    excursion = ZMP_EXCURSION_M if zmp_excursion_m is None else float(zmp_excursion_m)
     dynamics, _ = dynamics_of(analyser)
     original = analyser.analyse(gait, rate_hz)
     paths = phase_paths(original)

@@ -32,7 +32,7 @@ from gaitlab.retime.gait import RetimeResult, retime_gait
 from gaitlab.retime.path import phase_paths
 from gaitlab.retime.phase import PathTiming
 from runtime.playback import planned_displacement
-from runtime.robot.model import Robot
+from runtime.robot.model import Robot, load_robot
 from runtime.robot.side import SIDES, Side
 from runtime.sim.playback import play_on_mujoco
 from runtime.table import JointTable, encode_table, read_table
@@ -244,6 +244,24 @@ def test_exported_samples_keep_the_zmp_margin(retimed: RetimeResult, tulip: Robo
     assert margin.min() >= 0.0  # the designed phases keep what `gaitlab check` requires of them
     # the table's column is the same ZMP at the exact q̈ (which jumps where the bang-bang s̈ switches)
     assert np.median(np.abs(arrays["zmp_margin_m"] - margin)) < 1e-5
+
+
+def test_the_retime_keeps_the_zmp_margin_the_robot_asks() -> None:
+    """Kestrel asks 20 mm of ZMP margin of every sample (`required_zmp_margin_m`, what `gaitlab check`
+    judges), more than its gaits' 10 mm static margin. At 25 mm of excursion toppra kept only the
+    10 mm and the retimed kick's samples came to 17.5 mm: the check refused the table. The ZMP is
+    recomputed from the table's motion, as above."""
+    gait = load_gait(REPOSITORY / "gaits" / "kestrel" / "kick_left.yaml")
+    robot = load_robot("kestrel")
+    assert robot.required_zmp_margin_m > gait.required_static_margin_m
+    retimed = retime_gait(gait, zmp_excursion_m=0.025)
+    assert retimed.table is not None, retimed.message
+    assert retimed.required_zmp_margin_m == robot.required_zmp_margin_m
+    q, qd, qdd = _table_motion(retimed.table)
+    arrays = retimed.table.arrays
+    zmp = zmp_model(robot).zmp_in_stance(q, qd, qdd, arrays["stance_is_left"])
+    margin = margins(zmp, arrays["phase_index"], phase_polygons(gait, robot)).margin_m
+    assert margin[_retimed_rows(retimed)].min() >= (1 - TOLERANCE) * robot.required_zmp_margin_m, margin.min()
 
 
 def test_exported_samples_keep_the_zmp_near_the_com(retimed: RetimeResult, tulip: Robot) -> None:
