@@ -18,7 +18,9 @@ JOINT_ACCELERATION_LIMIT_RAD_S2 = 20.0
 inertial torque comes from the PD error: the swing hip pitch (0.86 kg·m² of leg plus 0.03 kg·m² of
 armature) at 20 rad/s² needs ≈ 18 N·m, 58 % of its 31 N·m peak and ≈ 0.5° of error at K_P = 2000
 N·m/rad. The torque constraint bounds what the motors can do; this bounds what the table asks of
-the tracking."""
+the tracking. (Tables of format 2 feed the inverse dynamics forward, so the PD no longer supplies
+those torques; the limit is kept: 40 rad/s² shortens walk_forward retimed at 20 mm by 1.9 % only,
+`tests/bench/test_bench_retime_limits.py`, and was not measured against the balance bar.)"""
 
 
 MIN_NORMAL_FORCE_FRACTION = 0.5
@@ -41,8 +43,9 @@ ZMP margin and with full inverse-dynamics feed-forward. Measured with `gaitlab p
 walk_forward, side_step_left and kick_left: 20 mm plays all three without a fall (1.5-1.7x faster),
 30 mm only the kick. The originals reach 20-38 mm, but slowly (eq. 2 has no jumps). With the balance
 stabilizer 20 mm is also the largest excursion at which walk_forward, turn_left and side_step_left,
-played stabilized, keep holding the balance bar's perturbations (25, 30 and 40 mm lose the floor
-rolls and the torque x 0.7; docs/balance.md, "Retiming on the stabilizer")."""
+played stabilized, keep what they hold of the balance bar (25 mm loses floor rolls of 4 degrees on
+all three; `tests/bench/test_bench_retime_stabilized.py` measures it and asserts this default;
+docs/balance.md, "Retiming on the stabilizer")."""
 
 
 ACTIVE_UTILISATION = 0.98
