@@ -41,11 +41,13 @@ unit: setup $(SYSTEM_STAMP)
 	$(BIN)/python -m pytest -q -n 2 --dist loadgroup
 
 # The shipped gaits must keep their margins and walk in MuJoCo as planned: check them all (--simulate),
-# then export every table.
+# then export every table, each robot's into its own folder (their gaits share names).
 gaits: setup
 	$(BIN)/gaitlab check gaits/ --simulate --jobs 2 --no-progress
-	$(BIN)/gaitlab export gaits/ --out build/tables --jobs 2 --no-progress
-	$(BIN)/gaitlab retime gaits/ --out build/tables
+	$(BIN)/gaitlab export gaits/tulip --out build/tables --jobs 2 --no-progress
+	$(BIN)/gaitlab retime gaits/tulip --out build/tables
+	$(BIN)/gaitlab export gaits/kestrel --out build/tables/kestrel --jobs 2 --no-progress
+	$(BIN)/gaitlab retime gaits/kestrel --out build/tables/kestrel
 
 test: lint typecheck unit gaits
 

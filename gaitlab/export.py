@@ -24,7 +24,7 @@ from gaitlab.checks.result import GaitReport
 from gaitlab.checks.simulation import SurvivalRequirement, simulation_checks, table_file_report
 from gaitlab.contact import planned_contact
 from gaitlab.executor import Executor, LocalExecutor, Progress
-from gaitlab.files import write_atomically
+from gaitlab.files import OutputClaims, write_atomically
 from gaitlab.motion.load import is_keyframe_file
 from gaitlab.phases.load import load_gait
 from gaitlab.phases.trajectory import phase_start_times_s
@@ -265,8 +265,12 @@ def export_all(
         ExportTask(source, read_source(source), formats, required_margin_m, *simulate) for source in sources
     ]
     results: dict[int, ExportResult | InputError] = {}
+    claims = OutputClaims()
     for index, outcome in (executor or LocalExecutor(jobs)).map_unordered(_job, tasks):
-        results[index] = outcome if isinstance(outcome, InputError) else _written(outcome, out_dir)
+        if not isinstance(outcome, InputError):
+            refusals = [claims.refusal(out_dir / name, outcome.source) for name, _ in outcome.files]
+            outcome = next((r for r in refusals if r is not None), None) or _written(outcome, out_dir)
+        results[index] = outcome
         if progress is not None:
             progress(len(results), len(tasks), results[index])
     return [results[index] for index in range(len(tasks))]

@@ -50,7 +50,7 @@ def register(commands: Subcommands) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from gaitlab.export import gait_files
-    from gaitlab.files import write_atomically
+    from gaitlab.files import OutputClaims, write_atomically
     from gaitlab.phases.load import load_gait
     from gaitlab.retime.gait import DYNAMIC_NOT_RETIMED, retime_gait
     from gaitlab.retime.report import format_retime_report
@@ -58,6 +58,7 @@ def run(args: argparse.Namespace) -> int:
 
     sources = gait_files(args.paths)
     bad, failed = False, False
+    claims = OutputClaims()
     for source in sources:
         try:
             gait = load_gait(source)
@@ -75,6 +76,11 @@ def run(args: argparse.Namespace) -> int:
             failed = True
             continue
         written = Path(args.out) / f"{result.table.metadata['gait']}{SUFFIX}"
+        refusal = claims.refusal(written, source)
+        if refusal is not None:
+            print(f"gaitlab: error: {refusal}", file=sys.stderr)
+            bad = True
+            continue
         write_atomically(written, encode_table(result.table))
         print(f"  table: {written}")
     return EXIT_BAD_INPUT if bad else EXIT_CHECK_FAILED if failed else EXIT_OK

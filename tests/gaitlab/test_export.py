@@ -138,3 +138,17 @@ def test_bad_input_in_a_batch_exits_2_and_writes_nothing_for_it(
 def test_missing_path_is_bad_input(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["check", str(tmp_path / "nope.yaml")]) == 2
     assert "no such file or folder" in capsys.readouterr().err
+
+
+def test_two_gaits_of_one_name_do_not_overwrite_each_other(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    tulip, kestrel = GAITS / "stand.yaml", REPOSITORY / "gaits" / "kestrel" / "stand.yaml"
+    out = tmp_path / "out"
+    assert main(["export", str(tulip), "--out", str(out), "--no-progress"]) == 0
+    alone = (out / "stand.table.npz").read_bytes()
+    assert main(["export", str(tulip), str(kestrel), "--out", str(out), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert f"{kestrel}: its table {out / 'stand.table.npz'} was already written from {tulip}" in err
+    assert "Traceback" not in err
+    assert (out / "stand.table.npz").read_bytes() == alone

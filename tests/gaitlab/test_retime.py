@@ -420,3 +420,15 @@ def test_command_bad_input(tmp_path: Path) -> None:
     broken = tmp_path / "broken.yaml"
     broken.write_text("robot: tulip\nwalk: {steps: two}\n")
     assert _retime([broken], tmp_path) == 2
+
+
+def test_two_gaits_of_one_name_do_not_overwrite_each_other(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    tulip, kestrel = GAITS / "stand.yaml", GAITS.parent / "kestrel" / "stand.yaml"
+    assert _retime([tulip], tmp_path) == 0
+    alone = (tmp_path / "stand_retimed.table.npz").read_bytes()
+    assert _retime([tulip, kestrel], tmp_path) == 2
+    err = capsys.readouterr().err
+    assert f"{kestrel}: its table {tmp_path / 'stand_retimed.table.npz'} was already written" in err
+    assert (tmp_path / "stand_retimed.table.npz").read_bytes() == alone
