@@ -214,6 +214,12 @@ def _written(encoded: Encoded, out_dir: Path) -> ExportResult:
     return ExportResult(encoded.source, tuple(outputs), encoded.report, encoded.seconds)
 
 
+def _claimed(encoded: Encoded, out_dir: Path, claims: OutputClaims) -> ExportResult | InputError:
+    """Write a worker's files, or refuse them all when one was already written from another source."""
+    refusals = [claims.refusal(out_dir / name, encoded.source) for name, _ in encoded.files]
+    return next((r for r in refusals if r is not None), None) or _written(encoded, out_dir)
+
+
 def export_one(
     source: Path, out_dir: Path, formats: tuple[str, ...], required_margin_m: float | None
 ) -> ExportResult:
@@ -267,10 +273,7 @@ def export_all(
     results: dict[int, ExportResult | InputError] = {}
     claims = OutputClaims()
     for index, outcome in (executor or LocalExecutor(jobs)).map_unordered(_job, tasks):
-        if not isinstance(outcome, InputError):
-            refusals = [claims.refusal(out_dir / name, outcome.source) for name, _ in outcome.files]
-            outcome = next((r for r in refusals if r is not None), None) or _written(outcome, out_dir)
-        results[index] = outcome
+        results[index] = outcome if isinstance(outcome, InputError) else _claimed(outcome, out_dir, claims)
         if progress is not None:
             progress(len(results), len(tasks), results[index])
     return [results[index] for index in range(len(tasks))]
