@@ -32,7 +32,9 @@ class LoadTransfer:
         """A new run: no change."""
         self.change_N[:] = 0.0
 
-    def update(self, planned_right_share: float, wanted_right_share: float, weight_N: float, active: bool) -> None:
+    def update(
+        self, planned_right_share: float, wanted_right_share: float, weight_N: float, active: bool
+    ) -> None:
         """One period: the wanted split while both feet are down (`active`), else back to none."""
         wanted = self.gain * (wanted_right_share - planned_right_share) * weight_N if active else 0.0
         right = float(self.change_N[1])

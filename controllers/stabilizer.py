@@ -47,10 +47,6 @@ LANDING_FROM = 0.5
 LIFTED_M = 0.005
 """A swinging foot's landing moves only while it is planned this high above the ground [m]."""
 ARRIVE_BEFORE_S = 0.05
-import os
-_EXP_T = "T" in os.environ.get("EXP", "TGE")
-_EXP_GOAL = "G" in os.environ.get("EXP", "TGE")
-_EXP_EARLY = "E" in os.environ.get("EXP", "TGE")
 """A moved landing is reached this long before the planned touchdown [s]."""
 
 
@@ -151,9 +147,6 @@ class Stabilizer:
         self.ankle_torque_Nm[:] = 0.0
         self.sole_offset_m[:] = 0.0
         self.dcm_error_m[:] = 0.0
-        self.step_excess_m = np.zeros(2)
-        """Predicted DCM error at touchdown beyond the allowance (forward, sideways in the stance sole's
-        heading frame) [m], while a foot swings."""
         self.wanted_right_share = 0.0
         """The load split the stabilizer wants: the right foot's share of the weight."""
         self.both_down = False
@@ -342,18 +335,10 @@ class Stabilizer:
         stance = 0 if plan.contact[0] else 1
         swing = 1 - stance
         if self.landed[swing] or self.airborne_s[swing] <= 0.0 or plan.sole_position_m[swing, 2] < LIFTED_M:
-            self.step_excess_m[:] = 0.0
             return  # a foot on the ground stays where it is
         reference = plan.com_in_sole_m[stance]
         omega = math.sqrt(GRAVITY_M_S2 / float(reference[2]))
-        # a foot going down early lands when it reaches the ground, not when planned
-        above = float(plan.sole_position_m[swing, 2] - plan.sole_position_m[stance, 2])
-        above += self.height_m[swing] - self.height_m[stance]
-        to_ground = max(above, 0.0) / max(g.early_landing_rate_m_s, 1e-6)
-        until = float(plan.time_to_touchdown_s[swing])
-        if self.lowering[swing] and _EXP_T:
-            until = min(until, to_ground)
-        grow = math.exp(omega * until)
+        grow = math.exp(omega * float(plan.time_to_touchdown_s[swing]))
         yaw = float(plan.sole_yaw_rad[stance])
         c, s = math.cos(yaw), math.sin(yaw)
         ex, ey = float(error[0]), float(error[1])
@@ -371,9 +356,7 @@ class Stabilizer:
             saturated = (_clip(cop + gain * value, -half, half) - cop) / gain  # held by the CoP
             predicted = saturated + (value - saturated) * grow
             excess = predicted - _clip(predicted, -allowance, allowance)
-            self.step_excess_m[len(target)] = excess
             target.append(_clip(excess - g.step_recovery * shift, -largest, largest))
-        _early0 = math.hypot(target[0] + g.step_recovery * shift_x, target[1] + g.step_recovery * shift_y)
         # never closer to the stance sole than the minimum width (sideways, in its heading frame)
         side = 1.0 if swing == 0 else -1.0
         dx = float(plan.landing_position_m[swing, 0] - plan.sole_position_m[stance, 0])
@@ -384,17 +367,12 @@ class Stabilizer:
         # going down early helps only with the change of landing the step can make (not toward the
         # stance side beyond the minimum width: a foot put down there carries nothing)
         early = math.hypot(target[0] + g.step_recovery * shift_x, target[1] + g.step_recovery * shift_y)
-        if not _EXP_EARLY:
-            early = _early0
-        goal = [
+        goal = (
             self.offset_m[stance, 0] + c * target[0] - s * target[1],
             self.offset_m[stance, 1] + s * target[0] + c * target[1],
-        ]
-        if self.lowering[swing] and _EXP_GOAL:  # the foot goes down now: to its planned landing, not its swing's path
-            goal[0] += float(plan.landing_position_m[swing, 0] - plan.sole_position_m[swing, 0])
-            goal[1] += float(plan.landing_position_m[swing, 1] - plan.sole_position_m[swing, 1])
+        )
         # smoothly, to arrive shortly before the planned touchdown, and never faster than the rate
-        left = max(until - ARRIVE_BEFORE_S, self.dt)
+        left = max(float(plan.time_to_touchdown_s[swing]) - ARRIVE_BEFORE_S, self.dt)
         for axis in range(2):
             distance = abs(goal[axis] - self.offset_m[swing, axis])
             step = min(g.step_rate_m_s * self.dt, distance * self.dt / left)

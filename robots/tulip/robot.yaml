@@ -120,10 +120,6 @@ stabilizer:
   early_landing_rate_m_s: 0.3
   load_force_gain: 1.0
   load_force_time_constant_s: 0.03
-  hip_roll_max_rad: 0.25
-  hip_roll_rise_s: 0.12
-  hip_roll_return_s: 1.0
-  hip_roll_trigger_m: 0.02
   trusted_load_share: 0.7
   attitude_kp_rad_s: 1.0
   attitude_ki_rad_s2: 0.3

@@ -20,7 +20,6 @@ import math
 import numpy as np
 import pinocchio as pin
 
-from controllers.hip_strategy import HipStrategy
 from controllers.load_transfer import LoadTransfer, leg_torque_of_sole_force_Nm
 from controllers.stabilizer import GRAVITY_M_S2, PlanRow, Stabilizer, StabilizerGains
 from runtime.backend import RobotState
@@ -95,9 +94,6 @@ class BalanceLoop:
         self.period_s = period_s
         self.stabilizer = Stabilizer(stabilizer_gains(robot, config), period_s)
         self.load_transfer = LoadTransfer(config.load_force_gain, config.load_force_time_constant_s, period_s)
-        self.hip = HipStrategy(
-            config.hip_roll_max_rad, config.hip_roll_rise_s, config.hip_roll_return_s, config.hip_roll_trigger_m, period_s
-        )
         self._leg_torque = np.zeros(6)
         self._sole_force = np.zeros(3)
         self.estimator = AttitudeEstimator(config.attitude_kp_rad_s, config.attitude_ki_rad_s2)
@@ -119,7 +115,6 @@ class BalanceLoop:
             )
             for side in SIDES
         ]
-        self._hip_rolls = [robot.joint_index(robot.leg_joint(side, "hip_roll")) for side in SIDES]
         self.delta_q_rad = np.zeros(robot.nq)
         self.delta_tau_Nm = np.zeros(robot.nq)
         self.warnings: list[str] = []
@@ -157,7 +152,6 @@ class BalanceLoop:
         self.plan = BalancePlan.of(tables, ramp_rows, self.period_s)
         self.stabilizer.reset()
         self.load_transfer.reset()
-        self.hip.reset()
         self.estimator.reset(state.quat_torso_to_world_wxyz)
         self.contacts.reset()
         self.stuck.reset()
@@ -201,13 +195,6 @@ class BalanceLoop:
             float(plan.right_share[k]),
             stabilizer.wanted_right_share,
             stabilizer.gains.mass_kg * GRAVITY_M_S2,
-            stabilizer.both_down,
-        )
-        contact = plan.contact[k]
-        self.hip.update(
-            float(stabilizer.step_excess_m[1]),
-            0 if contact[0] else 1,
-            bool(contact[0] != contact[1]) and not stabilizer.both_down,
             stabilizer.both_down,
         )
         self._corrections(plan, k, q_d, qd_d)
@@ -274,7 +261,6 @@ class BalanceLoop:
             self.delta_tau_Nm[self._legs[j]] += leg_torque_of_sole_force_Nm(
                 leg.jacobian_sole_in_base, self._sole_force, self._leg_torque
             )
-            self.delta_q_rad[self._hip_rolls[j]] += self.hip.hip_roll_rad(j, 1.0 - self._swing_hold[j])
             pitch, roll = self._ankles[j]
             self.delta_tau_Nm[pitch] += stabilizer.ankle_torque_Nm[j, 0]
             self.delta_tau_Nm[roll] += stabilizer.ankle_torque_Nm[j, 1]

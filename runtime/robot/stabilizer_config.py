@@ -61,17 +61,6 @@ class StabilizerConfig(StrictModel):
     load_force_time_constant_s: PositiveReal = Field(
         description="Time constant of the low-pass filter on that force change [s]."
     )
-    hip_roll_max_rad: NonNegativeReal = Field(
-        description="Hip strategy: the torso's roll toward a sideways fall past the stance sole's outer "
-        "edge, as a hip-roll angle [rad] (0: off)."
-    )
-    hip_roll_rise_s: PositiveReal = Field(description="Hip strategy: time to reach that roll [s].")
-    hip_roll_return_s: PositiveReal = Field(
-        description="Hip strategy: time to return from it once both feet are down [s]."
-    )
-    hip_roll_trigger_m: NonNegativeReal = Field(
-        description="Hip strategy: predicted DCM excess toward the stance side that starts it [m]."
-    )
     trusted_load_share: Annotated[Real, Field(ge=0, le=1)] = Field(
         description="The foot sensors steer the load split and the touchdown only while both feet "
         "together read at least this share of the robot's weight (a load between the corner sensors "
