@@ -101,3 +101,44 @@ def test_a_foot_planned_down_reaches_only_while_the_sensors_account_for_the_weig
         for _ in range(periods):  # the right foot planned down, its sensors reading nothing
             _update(stabilizer, _row(True, 0.0, 1.0), (left_N, 0.0), False)
         assert abs(stabilizer.height_m[1] - expected_m) < 1e-12, left_N
+
+
+def _swing_row(landing_width_m: float) -> PlanRow:
+    """The left foot down at the origin, the right one swinging 0.1 s before landing `landing_width_m`
+    to its right."""
+    return PlanRow(
+        contact=np.array([True, False]),
+        com_in_sole_m=np.array([[0.0, 0.0, 0.6], [0.0, landing_width_m, 0.6]]),
+        com_rate_in_sole_m_s=np.zeros((2, 2)),
+        right_share=0.0,
+        cop_in_sole_m=np.zeros((2, 2)),
+        sole_position_m=np.array([[0.0, 0.0, 0.0], [0.0, -landing_width_m, 0.03]]),
+        sole_yaw_rad=np.zeros(2),
+        time_to_touchdown_s=np.array([0.0, 0.1]),
+        landing_position_m=np.array([[0.0, 0.0, 0.0], [0.0, -landing_width_m, 0.0]]),
+        swing_progress=np.array([1.0, 0.6]),
+    )
+
+
+def test_the_swinging_foot_goes_down_early_only_for_a_landing_change_it_can_make() -> None:
+    """A sideways DCM error of 0.1 m predicts (closed form e_T = Δp_sat + (e − Δp_sat) e^{ωT}) a landing
+    change of 0.1 m (the largest): toward the swing side the foot can make it and goes down at once;
+    toward the stance side the minimum width leaves it 0.03 m, below `early_landing_m`, and the foot
+    is not put down early where it would carry nothing."""
+    width_m = GAINS.min_step_width_m + 0.03
+    weight = MASS_KG * GRAVITY_M_S2
+    for error_m, lowers in ((-0.1, True), (0.1, False)):
+        stabilizer = Stabilizer(GAINS, PERIOD_S)
+        row = _swing_row(width_m)
+        com = row.com_in_sole_m.copy()
+        com[:, 1] += error_m
+        stabilizer.update(
+            com,
+            np.zeros((2, 2)),
+            np.zeros(2),
+            np.array([0.0, -width_m]),
+            np.array([weight, 0.0]),
+            (True, False),
+            row,
+        )
+        assert stabilizer.lowering[1] is lowers, error_m
