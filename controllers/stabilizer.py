@@ -21,7 +21,8 @@ whose joints are compliant (low PD gains plus the inverse-dynamics feed-forward)
 - Stepping: in single support, the DCM error predicted at the planned touchdown with the stance CoP
   saturated, e_T = Δp_sat + (e − Δp_sat) exp(ω T), beyond what the next double support absorbs moves
   the swing foot's landing by the excess (rate- and range-limited, never closer to the stance foot
-  than a minimum width), and beyond a second bound the foot goes down early.
+  than a minimum width), and beyond a second bound the foot goes down early (judged on the change
+  the step can make after the minimum width: toward the stance side there is little to make).
 
 Foot offsets: each foot j has a horizontal offset o_j from its planned position (the plan's world
 axes) and a vertical one z_j; the pelvis follows the planned load, o_c = (1 − s) o_L + s o_R, so a

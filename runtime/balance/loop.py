@@ -5,8 +5,9 @@ It checks the sensors the stabilizer reads (a corner force that is not finite, n
 `max_tilt_rate_rad_s`, is a fault: the corrections fade out over `fault_fade_s` and stay off, the
 gains return to robot.yaml's stiff ones, with a latched warning), updates the attitude estimator and
 the measured kinematics, runs `controllers.stabilizer`, and writes the corrections into the row's
-q_d (each sole's offset through its leg's Jacobian) and feed-forward torque (the ankle torques and the
-joints' Coulomb friction along the planned motion; the table's feed-forward has the viscous part).
+q_d (each sole's offset through its leg's Jacobian) and feed-forward torque (the ankle torques, the
+stabilizer's change of the load split as leg force, `controllers.load_transfer`, and the joints'
+Coulomb friction along the planned motion; the table's feed-forward has the viscous part).
 
 While it runs, the leg joints play with compliant gains, kp = I ω², kd = 2 ζ I ω with I = 1/(M⁻¹)_ii
 of the leg hanging from the torso (`compliant_gains`): low enough that the loop stays stable with
