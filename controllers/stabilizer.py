@@ -21,7 +21,8 @@ whose joints are compliant (low PD gains plus the inverse-dynamics feed-forward)
 - Stepping: in single support, the DCM error predicted at the planned touchdown with the stance CoP
   saturated, e_T = Δp_sat + (e − Δp_sat) exp(ω T), beyond what the next double support absorbs moves
   the swing foot's landing by the excess (rate- and range-limited, never closer to the stance foot
-  than a minimum width), and beyond a second bound the foot goes down early.
+  than a minimum width), and beyond a second bound the foot goes down early (judged on the change
+  the step can make after the minimum width: toward the stance side there is little to make).
 
 Foot offsets: each foot j has a horizontal offset o_j from its planned position (the plan's world
 axes) and a vertical one z_j; the pelvis follows the planned load, o_c = (1 − s) o_L + s o_R, so a
@@ -147,6 +148,10 @@ class Stabilizer:
         self.ankle_torque_Nm[:] = 0.0
         self.sole_offset_m[:] = 0.0
         self.dcm_error_m[:] = 0.0
+        self.wanted_right_share = 0.0
+        """The load split the stabilizer wants: the right foot's share of the weight."""
+        self.both_down = False
+        """Both feet are planned down or have landed (the load split applies)."""
 
     def rotate_offsets(self, yaw_rad: float) -> None:
         """Re-express the foot offsets in a world frame turned by `yaw_rad` (a new table's frame)."""
@@ -199,6 +204,8 @@ class Stabilizer:
             dpx, dpy = dpx - moved * segment[0], dpy - moved * segment[1]
         self._ankles(dpx, dpy, load, loaded, plan)
         both_down = (plan.contact[0] or self.landed[0]) and (plan.contact[1] or self.landed[1])
+        self.wanted_right_share = target_share
+        self.both_down = bool(both_down)
         self._load_split(target_share, force_N, bool(both_down) and trusted)
         self._touchdown(in_contact, trusted, plan)
         if plan.contact[0] != plan.contact[1]:
@@ -351,7 +358,6 @@ class Stabilizer:
             predicted = saturated + (value - saturated) * grow
             excess = predicted - _clip(predicted, -allowance, allowance)
             target.append(_clip(excess - g.step_recovery * shift, -largest, largest))
-        early = math.hypot(target[0] + g.step_recovery * shift_x, target[1] + g.step_recovery * shift_y)
         # never closer to the stance sole than the minimum width (sideways, in its heading frame)
         side = 1.0 if swing == 0 else -1.0
         dx = float(plan.landing_position_m[swing, 0] - plan.sole_position_m[stance, 0])
@@ -359,6 +365,9 @@ class Stabilizer:
         landing_y = -s * dx + c * dy
         if side * (landing_y + target[1]) < g.min_step_width_m:
             target[1] = side * g.min_step_width_m - landing_y
+        # going down early helps only with the change of landing the step can make (not toward the
+        # stance side beyond the minimum width: a foot put down there carries nothing)
+        early = math.hypot(target[0] + g.step_recovery * shift_x, target[1] + g.step_recovery * shift_y)
         goal = (
             self.offset_m[stance, 0] + c * target[0] - s * target[1],
             self.offset_m[stance, 1] + s * target[0] + c * target[1],

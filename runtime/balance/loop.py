@@ -5,8 +5,9 @@ It checks the sensors the stabilizer reads (a corner force that is not finite, n
 `max_tilt_rate_rad_s`, is a fault: the corrections fade out over `fault_fade_s` and stay off, the
 gains return to robot.yaml's stiff ones, with a latched warning), updates the attitude estimator and
 the measured kinematics, runs `controllers.stabilizer`, and writes the corrections into the row's
-q_d (each sole's offset through its leg's Jacobian) and feed-forward torque (the ankle torques and the
-joints' Coulomb friction along the planned motion; the table's feed-forward has the viscous part).
+q_d (each sole's offset through its leg's Jacobian) and feed-forward torque (the ankle torques, the
+stabilizer's change of the load split as leg force, `controllers.load_transfer`, and the joints'
+Coulomb friction along the planned motion; the table's feed-forward has the viscous part).
 
 While it runs, the leg joints play with compliant gains, kp = I ω², kd = 2 ζ I ω with I = 1/(M⁻¹)_ii
 of the leg hanging from the torso (`compliant_gains`): low enough that the loop stays stable with
@@ -20,7 +21,8 @@ import math
 import numpy as np
 import pinocchio as pin
 
-from controllers.stabilizer import PlanRow, Stabilizer, StabilizerGains
+from controllers.load_transfer import LoadTransfer, leg_torque_of_sole_force_Nm
+from controllers.stabilizer import GRAVITY_M_S2, PlanRow, Stabilizer, StabilizerGains
 from runtime.backend import RobotState
 from runtime.balance.estimation import AttitudeEstimator, ContactDetector
 from runtime.balance.kinematics import MeasuredKinematics, rotation_of_tilt
@@ -92,6 +94,9 @@ class BalanceLoop:
         self.config = config
         self.period_s = period_s
         self.stabilizer = Stabilizer(stabilizer_gains(robot, config), period_s)
+        self.load_transfer = LoadTransfer(config.load_force_gain, config.load_force_time_constant_s, period_s)
+        self._leg_torque = np.zeros(6)
+        self._sole_force = np.zeros(3)
         self.estimator = AttitudeEstimator(config.attitude_kp_rad_s, config.attitude_ki_rad_s2)
         self.contacts = ContactDetector(config.touchdown_force_N, config.liftoff_force_N)
         self.stuck = StuckSensors(period_s, config.liftoff_force_N)
@@ -147,6 +152,7 @@ class BalanceLoop:
         check_playable(self.robot, tables)
         self.plan = BalancePlan.of(tables, ramp_rows, self.period_s)
         self.stabilizer.reset()
+        self.load_transfer.reset()
         self.estimator.reset(state.quat_torso_to_world_wxyz)
         self.contacts.reset()
         self.stuck.reset()
@@ -185,6 +191,12 @@ class BalanceLoop:
             self._force,
             (self.contacts.in_contact[0], self.contacts.in_contact[1]),
             _row(plan, k),
+        )
+        self.load_transfer.update(
+            float(plan.right_share[k]),
+            stabilizer.wanted_right_share,
+            stabilizer.gains.mass_kg * GRAVITY_M_S2,
+            stabilizer.both_down,
         )
         self._corrections(plan, k, q_d, qd_d)
         q_d += self.delta_q_rad
@@ -246,6 +258,10 @@ class BalanceLoop:
             twist[3:] = 0.0
             twist += self._swing_twist[j] * self._swing_hold[j]
             self.delta_q_rad[self._legs[j]] = np.linalg.solve(leg.jacobian_sole_in_base, twist)
+            self._sole_force[:] = self.tilt[2] * float(self.load_transfer.change_N[j])  # level z in B
+            self.delta_tau_Nm[self._legs[j]] += leg_torque_of_sole_force_Nm(
+                leg.jacobian_sole_in_base, self._sole_force, self._leg_torque
+            )
             pitch, roll = self._ankles[j]
             self.delta_tau_Nm[pitch] += stabilizer.ankle_torque_Nm[j, 0]
             self.delta_tau_Nm[roll] += stabilizer.ankle_torque_Nm[j, 1]
