@@ -27,8 +27,11 @@ from typing import Literal
 import numpy as np
 
 from runtime.errors import ConfigurationError
+from runtime.soccer.decision import Decision, Snapshot, State, snapshot_from_world_model
 from runtime.soccer.field import FieldDescription, RobotPose
-from runtime.soccer.strategy import Decision, Primitive, Snapshot, State, Strategy, StrategyParameters
+from runtime.soccer.primitive import Primitive
+from runtime.soccer.strategy import Strategy
+from runtime.soccer.strategy_parameters import StrategyParameters
 from runtime.soccer.world_model import BallFilterParameters, WorldModel
 from runtime.table import SUFFIX, read_table
 
@@ -225,13 +228,9 @@ class Episode:
     # -- the loop -------------------------------------------------------------------------------
 
     def snapshot(self) -> Snapshot:
-        """What the strategy gets: the world model's estimates (not the truth)."""
-        ball = self.world_model.ball()
-        return Snapshot(
-            self.world_model.robot_pose,
-            None if ball is None else ball.position_m,
-            self.world_model.time_since_ball_s(),
-        )
+        """What the strategy gets: the world model's estimates (not the truth), its ball its own or a
+        team-mate's, with its age and spread (`snapshot_from_world_model`)."""
+        return snapshot_from_world_model(self.world_model)
 
     def run(self, time_limit_s: float = 900.0, max_decisions: int = 1000) -> EpisodeResult:
         """Decide and act until a goal, an own goal, a fall, the time limit or `max_decisions`."""

@@ -20,9 +20,11 @@ import numpy as np
 
 from runtime.maths.angles import wrap_angle
 from runtime.sim.episode import STATIC_BALL, Episode, EpisodeResult, Outcome
+from runtime.soccer.decision import Decision
 from runtime.soccer.field import FieldDescription, RobotPose, field_lines
+from runtime.soccer.geometry import compose, to_robot
 from runtime.soccer.localization import LocalizationParameters, ParticleFilter, PostObservation
-from runtime.soccer.strategy import Decision, Primitive, compose, to_robot
+from runtime.soccer.primitive import Primitive
 from runtime.soccer.world_model import WorldModel
 
 

@@ -38,7 +38,9 @@ from runtime.sim.episode import STATIC_BALL, Episode, Outcome
 from runtime.sim.field_scene import build_field_scene, camera_pose_from_mujoco, place_robot
 from runtime.sim.mujoco_backend import MujocoSim
 from runtime.sim.pushes import EpisodeEvent, EpisodeGetUp, RandomPushes
+from runtime.soccer.decision import Decision
 from runtime.soccer.field import FieldDescription, RobotPose
+from runtime.soccer.geometry import to_robot
 from runtime.soccer.localization import LocalizationParameters, ParticleFilter
 from runtime.soccer.odometry import TableOdometry
 from runtime.soccer.perception import (
@@ -48,7 +50,7 @@ from runtime.soccer.perception import (
     observe_frame,
     robot_frame_of_soles,
 )
-from runtime.soccer.strategy import Decision, Primitive, to_robot
+from runtime.soccer.primitive import Primitive
 from runtime.soccer.vision import CameraPose, VisionConfig, build_detector
 from runtime.soccer.world_model import WorldModel
 from runtime.table import JointTable

@@ -44,9 +44,11 @@ from runtime.sim.field_scene import place_robot
 from runtime.sim.lockstep import Lockstep
 from runtime.sim.simulated_episode import SimulatedEpisode
 from runtime.sim.team_scene import build_team_scene, place_team, robot_prefix, team_sims
+from runtime.soccer.decision import Decision
 from runtime.soccer.field import FieldDescription, RobotPose
+from runtime.soccer.geometry import compose
 from runtime.soccer.odometry import planned_robot_poses, relative_pose
-from runtime.soccer.strategy import Decision, Primitive, compose
+from runtime.soccer.primitive import Primitive
 from runtime.soccer.team_link import TeamLink
 from runtime.soccer.team_message import Role
 from runtime.soccer.team_play import TeamPlayParameters, give_way

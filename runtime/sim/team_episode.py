@@ -25,7 +25,7 @@ import numpy as np
 from runtime.sim.episode import Outcome
 from runtime.sim.kinematic_episode import KinematicEpisode, KinematicModel
 from runtime.soccer.field import FieldDescription, RobotPose
-from runtime.soccer.strategy import Primitive
+from runtime.soccer.primitive import Primitive
 from runtime.soccer.team_link import TeamLink
 from runtime.soccer.team_message import Role
 from runtime.soccer.team_play import TeamPlayParameters

@@ -36,8 +36,10 @@ import numpy as np
 
 from runtime.errors import ConfigurationError
 from runtime.maths.angles import wrap_angle
+from runtime.soccer.decision import Decision
 from runtime.soccer.field import RobotPose
-from runtime.soccer.strategy import Decision, Primitive, compose
+from runtime.soccer.geometry import compose
+from runtime.soccer.primitive import Primitive
 from runtime.soccer.team_message import Role
 from runtime.soccer.world_model import WorldModel
 

@@ -257,8 +257,9 @@ class WorldModel:
         return self.localization.estimate().pose
 
     def ball(self) -> BallEstimate | None:
-        """Own ball estimate predicted to now; else the freshest team-mate's (if any, within the team
-        timeout, seen after this robot last missed the ball in plain view); None if nobody has seen it."""
+        """Own ball estimate predicted to now; else the most certain team-mate's (if any, within the team
+        timeout, seen after this robot last missed the ball in plain view: its spread and age,
+        `_shared_ball_variance_m2`); None if nobody has seen it."""
         if self.ball_filter.initialized:
             self.ball_filter.predict(self.time_s)
             state = self.ball_filter.state
@@ -278,17 +279,29 @@ class WorldModel:
         ]
         if not shared:
             return None
-        best = min(shared, key=lambda mate: mate.message.ball_age_s + (self.time_s - mate.received_s))
+        spreads = [self._shared_ball_variance_m2(mate) for mate in shared]
+        best = shared[int(np.argmin(spreads))]
         message = best.message
         age = message.ball_age_s + (self.time_s - best.received_s)
-        sigma = 0.1 + (1.0 - message.ball_confidence)
+        covariance = np.eye(4) * min(spreads)
+        covariance[2:, 2:] = np.eye(2) * self.ball_filter.parameters.initial_velocity_sigma_m_s**2
         return BallEstimate(
             np.array([message.ball_x_m, message.ball_y_m]),
             np.array([message.ball_vx_m_s, message.ball_vy_m_s]),
-            np.eye(4) * sigma**2,
+            covariance,
             self.time_s - age,
             False,
         )
+
+    def _shared_ball_variance_m2(self, mate: TeamMate) -> float:
+        """The variance per axis of a team-mate's ball now [m²]: the sender's own spread (its message's
+        `ball_confidence` is exp(−σ), σ² the trace of its position covariance, which holds its pose
+        error) split over the two axes, plus this robot's ball diffusion over the time since the mate
+        saw the ball."""
+        message = mate.message
+        sigma_m = -math.log(max(message.ball_confidence, 1e-6))
+        age_s = message.ball_age_s + (self.time_s - mate.received_s)
+        return sigma_m**2 / 2 + self.ball_filter.parameters.position_diffusion_m2_s * max(age_s, 0.0)
 
     def ball_in_robot(self) -> np.ndarray | None:
         """The ball's position (x, y) in R [m] from the estimates, or None."""

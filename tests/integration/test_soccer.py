@@ -23,8 +23,8 @@ from gaitlab.errors import UsageError
 from gaitlab.strict_json import loads_strict
 from runtime.sim.episode import load_primitives
 from runtime.sim.kinematic_episode import KinematicEpisode
+from runtime.soccer.decision import State
 from runtime.soccer.field import RobotPose, load_field
-from runtime.soccer.strategy import State
 from tests.rendering import run_gaitlab
 
 RERUN = Path(sys.executable).parent / "rerun"

@@ -14,7 +14,7 @@ from gaitlab.episodes import find_tables
 from runtime.sim.kinematic_episode import run_kinematic_episode
 from runtime.sim.team_episode import KinematicTeamEpisode
 from runtime.soccer.field import RobotPose, load_field
-from runtime.soccer.strategy import Primitive
+from runtime.soccer.primitive import Primitive
 from runtime.soccer.team_message import Role
 from runtime.table import read_table
 

@@ -24,6 +24,7 @@ import pytest
 
 from runtime.maths.angles import wrap_angle
 from runtime.soccer.field import RobotPose, field_lines, load_field
+from runtime.soccer.geometry import compose
 from runtime.soccer.localization import (
     LocalizationParameters,
     MotionNoise,
@@ -31,7 +32,6 @@ from runtime.soccer.localization import (
     PostObservation,
     post_observations,
 )
-from runtime.soccer.strategy import compose
 from runtime.soccer.vision import CameraPose, build_detector, load_vision_config
 from tests.rendering import run_renderer
 

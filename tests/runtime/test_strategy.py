@@ -8,8 +8,11 @@ import numpy as np
 import pytest
 
 from runtime.maths.angles import wrap_angle
+from runtime.soccer.decision import Snapshot, State
 from runtime.soccer.field import RobotPose
-from runtime.soccer.strategy import Primitive, Snapshot, State, Strategy, compose, to_robot
+from runtime.soccer.geometry import compose, to_robot
+from runtime.soccer.primitive import Primitive
+from runtime.soccer.strategy import Strategy
 
 # Displacements and durations as the exported tables have them (gaits/tulip and gaits/tulip/primitives).
 PRIMITIVES = [
@@ -204,7 +207,7 @@ def test_the_robot_keeps_off_the_goals_and_on_the_carpet() -> None:
 def _shortest_way_by_graph(start: np.ndarray, end: np.ndarray, centre: np.ndarray, radius: float) -> float:
     """Oracle: Dijkstra over start, end and 2000 points on a circle just outside the disc, joined where the
     straight segment keeps out of the disc (a visibility graph; its shortest path tends to the true one)."""
-    from runtime.soccer.strategy import _segment_distance
+    from runtime.soccer.geometry import segment_distance
 
     angles = np.linspace(0.0, 2 * math.pi, 2000, endpoint=False)
     ring = centre + radius * 1.0005 * np.column_stack([np.cos(angles), np.sin(angles)])
@@ -221,15 +224,15 @@ def _shortest_way_by_graph(start: np.ndarray, end: np.ndarray, centre: np.ndarra
         for j in [1] + list(range(max(2, k - 1), min(n, k + 2))) + [2, n - 1] if k >= 2 else range(n):
             if done[j] or j == k:
                 continue
-            if _segment_distance(centre, nodes[k], nodes[j]) >= radius:
+            if segment_distance(centre, nodes[k], nodes[j]) >= radius:
                 best[j] = min(best[j], best[k] + float(np.linalg.norm(nodes[j] - nodes[k])))
     return float(best[1])
 
 
-def test_the_way_around_the_ball_is_the_shortest_way_around_the_disc() -> None:
-    """`_way_around` (tangent, arc, tangent) against a visibility-graph shortest path, for random ends
+def test_theway_around_the_ball_is_the_shortestway_around_the_disc() -> None:
+    """`way_around` (tangent, arc, tangent) against a visibility-graph shortest path, for random ends
     outside the disc on both sides, and straight when the segment misses it."""
-    from runtime.soccer.strategy import _way_around
+    from runtime.soccer.geometry import way_around
 
     rng = np.random.default_rng(5)
     centre, radius = np.array([0.15, 0.0]), 0.3
@@ -238,4 +241,20 @@ def test_the_way_around_the_ball_is_the_shortest_way_around_the_disc() -> None:
         start = centre + rng.uniform(0.35, 1.5) * np.array([math.cos(a), math.sin(a)])
         end = centre + rng.uniform(0.35, 1.5) * np.array([math.cos(b), math.sin(b)])
         expected = _shortest_way_by_graph(start, end, centre, radius)
-        assert _way_around(start, end, centre, radius) == pytest.approx(expected, rel=2e-3, abs=1e-3)
+        assert way_around(start, end, centre, radius) == pytest.approx(expected, rel=2e-3, abs=1e-3)
+
+
+def test_a_team_mates_ball_is_looked_at_before_it_is_kicked() -> None:
+    """A team-mate's ball carries the mate's pose error: at the kick point the attacker looks at it
+    (a head motion towards it) instead of kicking; behind the robot, beyond the head's reach, it turns
+    towards it; the same ball seen by the robot itself is kicked."""
+    strategy = Strategy(PRIMITIVES)
+    at_foot = tuple(strategy.kick_point("right"))
+    own = strategy.decide(snapshot(0.0, 0.0, 0.0, at_foot))
+    assert own.table == "kick_right"
+    robot = RobotPose(0.0, 0.0, 0.0)
+    shared = Strategy(PRIMITIVES).decide(Snapshot(robot, np.array(at_foot), 1.0, ball_seen_by_self=False))
+    assert shared.table is None and shared.state is State.APPROACH
+    assert shared.head_yaw_rad == pytest.approx(math.atan2(at_foot[1], at_foot[0]))
+    behind = Strategy(PRIMITIVES).decide(Snapshot(robot, np.array([-0.6, 0.3]), 1.0, ball_seen_by_self=False))
+    assert behind.table is not None and BY_NAME[behind.table].dyaw_rad > 0, behind

@@ -10,9 +10,11 @@ import time
 import numpy as np
 import pytest
 
+from runtime.soccer.decision import Decision, State
 from runtime.soccer.field import RobotPose, load_field
+from runtime.soccer.geometry import compose
 from runtime.soccer.localization import ParticleFilter
-from runtime.soccer.strategy import Decision, Primitive, State, compose
+from runtime.soccer.primitive import Primitive
 from runtime.soccer.team_link import TeamLink
 from runtime.soccer.team_message import Role, TeamReceiver, TeamSender
 from runtime.soccer.team_play import (

@@ -14,9 +14,10 @@ from runtime.backend import RobotState
 from runtime.errors import GaitlabRuntimeError
 from runtime.maths.rotations import rpy_of_quat_wxyz
 from runtime.sim.episode import STATIC_BALL
+from runtime.soccer.decision import State, snapshot_from_world_model
 from runtime.soccer.field import RobotPose, load_field
 from runtime.soccer.localization import ParticleFilter
-from runtime.soccer.strategy import State, Strategy, snapshot_from_world_model
+from runtime.soccer.strategy import Strategy
 from runtime.soccer.team_message import (
     MESSAGE_SIZE,
     BadChecksumError,
@@ -298,3 +299,35 @@ def test_a_kicked_ball_not_seen_since_the_kick_is_not_kicked_again() -> None:
     assert ball is not None and not ball.seen_by_self
     assert ball.position_m == pytest.approx([3.61, -0.55])
     assert strategy.decide(snapshot_from_world_model(world)).table not in ("kick_left", "kick_right")
+
+
+def test_a_team_mates_ball_counts_in_the_snapshot_with_its_age_and_spread() -> None:
+    """A ball only a team-mate has seen is the strategy's ball (it walked past it before, searching):
+    its age is the mate's age plus the time since its message arrived, its spread the sender's σ
+    (ball_confidence = exp(−σ)) over two axes plus the ball's diffusion over that age. Of two mates the
+    more certain one counts, not the fresher."""
+    from runtime.sim.episode import Episode
+
+    world = _world(RobotPose())
+    world.ball_filter = BallFilter(STATIC_BALL)
+    world.predict(10.0)
+    world.ingest(_message(robot_id=2, ball_age_s=0.2, ball_confidence=math.exp(-0.5)), received_s=10.0)
+    world.ingest(
+        _message(robot_id=3, ball_age_s=3.0, ball_x_m=2.5, ball_confidence=math.exp(-0.05)), received_s=10.0
+    )
+    world.predict(11.0)
+    episode = Episode(load_field(FIELD), PRIMITIVES, world)
+    snap = episode.snapshot()
+    same = snapshot_from_world_model(world)
+    assert (snap.robot, snap.time_since_ball_s, snap.ball_std_m) == (
+        same.robot,
+        same.time_since_ball_s,
+        same.ball_std_m,
+    )
+    age_s = 3.0 + 1.0
+    assert snap.time_since_ball_s == pytest.approx(age_s, abs=1e-6)
+    assert not snap.ball_seen_by_self and snap.ball_m == pytest.approx([2.5, -0.25])
+    diffusion = STATIC_BALL.position_diffusion_m2_s
+    assert snap.ball_std_m == pytest.approx(math.sqrt(0.05**2 / 2 + diffusion * age_s), rel=1e-5)
+    decision = Strategy(PRIMITIVES).decide(snap)
+    assert decision.state is State.APPROACH and decision.table is not None, decision
