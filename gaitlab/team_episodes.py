@@ -37,29 +37,50 @@ class RobotSummary:
 
 
 @dataclass(frozen=True)
+class FallSummary:
+    """A fall of a robot of the team (`runtime.sim.simulated_team_episode.TeamFall`): when [s], which
+    robot, what came before it in `COLLISION_FALL_WINDOW_S` ("contact with robot j", "push" or
+    "unexplained"; the contact's start [s] or None), whether it stood up again."""
+
+    time_s: float
+    robot: int
+    cause: str
+    contact_s: float | None
+    stood_up: bool
+
+    @property
+    def explained(self) -> bool:
+        """Whether something that happened to the robot comes before it: a contact or a push."""
+        return self.cause != "unexplained"
+
+
+@dataclass(frozen=True)
 class TeamSummary:
     """A team episode: every robot, which robot's table ended it (None: the time), every role change
     (time [s], robot, "attacker" | "defender"), every contact between two robots (start [s], end [s],
-    robot, robot), every fall (time [s], robot, start of a contact with another robot in the
-    `COLLISION_FALL_WINDOW_S` before it, or None: not after a contact)."""
+    robot, robot), every fall with its cause (`FallSummary`)."""
 
     robots: list[RobotSummary]
     ended_by: int | None
     role_changes: list[tuple[float, int, str]]
     contacts: list[tuple[float, float, int, int]]
-    falls: list[tuple[float, int, float | None]]
+    falls: list[FallSummary]
+
+    @property
+    def failed(self) -> bool:
+        """A robot ended lying, or fell without a push before it (a push is `--push`'s doing)."""
+        return any(robot.outcome == "fell" for robot in self.robots) or any(
+            fall.cause != "push" for fall in self.falls
+        )
 
     def line(self) -> str:
         """The team's part of an episode's line."""
         kicks = "/".join(str(robot.kicks) for robot in self.robots)
         falls = "".join(
-            f"; robot {index} fell at {time_s:.0f} s"
-            + (
-                " (no contact before)"
-                if contact_s is None
-                else f" after touching a team-mate at {contact_s:.1f} s"
-            )
-            for time_s, index, contact_s in self.falls
+            f"; robot {fall.robot} fell at {fall.time_s:.0f} s ({fall.cause}"
+            + (f" at {fall.contact_s:.1f} s" if fall.contact_s is not None else "")
+            + (", got up)" if fall.stood_up else ", stayed down)")
+            for fall in self.falls
         )
         return (
             f"; team: kicks {kicks} by robot, {len(self.role_changes)} role changes, "
@@ -90,6 +111,10 @@ def run_team_episode(spec: EpisodeSpec) -> EpisodeSummary:
         spec.seed,
         keep_frames=spec.record is not None,
         frame_rate_hz=spec.frame_rate_hz,
+        pushes=spec.push,
+        getup_tables={name: read_table(Path(path)) for name, path in spec.getup_tables.items()}
+        if spec.push
+        else None,
     )
     result = team.run(spec.time_limit_s)
     if spec.record is not None:
@@ -150,11 +175,19 @@ def _summary(
         [row for member in members for row in member.tracking],
         [rate for member in members for rate in member.camera_rates_rad_s],
         [error for member in members for error in member.camera_pose_errors],
+        sorted(
+            (event.time_s, event.what, f"robot {index}: {event.detail}")
+            for index, member in enumerate(members)
+            for event in member.events
+        ),
         team=TeamSummary(
             robots,
             result.ended_by,
             [(time_s, index, role.name.lower()) for time_s, index, role in result.role_changes],
             list(result.contacts),
-            list(result.falls),
+            [
+                FallSummary(fall.time_s, fall.robot, fall.cause, fall.contact_s, fall.stood_up)
+                for fall in result.falls
+            ],
         ),
     )

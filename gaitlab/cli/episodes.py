@@ -77,7 +77,7 @@ def register(commands: Subcommands) -> None:
     episodes.add_argument(
         "--push",
         action="store_true",
-        help="push the robot over at random; it gets up with the get-up tables in --tables and plays on "
+        help="push the robot (every robot of a team) over at random; it gets up with the get-up tables in --tables and plays on "
         "(docs/getup.md)",
     )
     episodes.add_argument(
@@ -144,8 +144,6 @@ def run_episodes(
         raise UsageError(
             "--role and --pose-error are for one robot: a team's robots take their roles themselves"
         )
-    if robots > 1 and push:
-        raise UsageError("--push is for one robot: a team episode has no get-up yet")
     tables = find_tables(tables_folder)
     validate_tables(tables, robot_name)
     getup_tables: dict[str, Path] = {}
@@ -191,8 +189,9 @@ def run_episodes(
 
 
 def _fell(summary: EpisodeSummary) -> bool:
-    """Whether the robot (or a robot of the team) fell."""
-    return summary.outcome == "fell" or (summary.team is not None and bool(summary.team.falls))
+    """Whether the robot fell and stayed down, or a robot of the team stayed down or fell without a
+    push before it (`TeamSummary.failed`)."""
+    return summary.outcome == "fell" or (summary.team is not None and summary.team.failed)
 
 
 def _print_score(
@@ -259,7 +258,8 @@ def _print_team(summaries: list[EpisodeSummary]) -> None:
     if not teams:
         return
     falls = [fall for team in teams for fall in team.falls]
-    after_contact = sum(contact_s is not None for _, _, contact_s in falls)
+    causes = sorted({fall.cause for fall in falls})
+    by_cause = ", ".join(f"{cause}: {sum(f.cause == cause for f in falls)}" for cause in causes)
     goals = sorted(s.time_s for s in summaries if s.outcome == "goal")
     median = (
         f"{goals[len(goals) // 2] if len(goals) % 2 else sum(goals[len(goals) // 2 - 1 : len(goals) // 2 + 1]) / 2:.0f} s"
@@ -268,6 +268,6 @@ def _print_team(summaries: list[EpisodeSummary]) -> None:
     )
     print(
         f"  team: median time to goal {median}; {sum(len(t.role_changes) for t in teams)} role changes, "
-        f"{sum(len(t.contacts) for t in teams)} contacts between robots, {len(falls)} falls "
-        f"({after_contact} within the contact window)"
+        f"{sum(len(t.contacts) for t in teams)} contacts between robots, {len(falls)} falls"
+        + (f" ({by_cause}; {sum(f.stood_up for f in falls)} got up)" if falls else "")
     )

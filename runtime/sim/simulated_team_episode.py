@@ -19,11 +19,15 @@ tables afterwards. So a 4.6 s kick of one robot and the 1 s head motions of the 
 the 1 ms period, and neither waits for the other's table to end.
 
 The episode ends when a robot's referee sees a goal or an own goal (at the end of that robot's table),
-or when the time is up (at the first decision of any robot after the limit). A robot that falls lies
-damped where it fell (there is no get-up here) and the others play on without it; after
-`REMOVE_FALLEN_S` the referee takes it off the field. Its messages stop, so after the team timeout
-the others no longer count on it. Every contact between two robots is logged; a fall within
-`COLLISION_FALL_WINDOW_S` of one is reported with it (`TeamEpisodeResult.falls`).
+or when the time is up (at the first decision of any robot after the limit). A robot that falls runs
+the on-board get-up sequence when it has get-up tables (`getup_tables`, as the one-robot episode:
+`runtime.sim.pushes.EpisodeGetUp`; with `pushes` it is also pushed over at random) and plays on when
+it stands; without them, or when the sequence gives up, it lies damped where it fell and the others
+play on without it; after `REMOVE_FALLEN_S` lying so the referee takes it off the field. While it lies
+it sends its messages flagged fallen (`TeamLink.send(fallen=True)`): the others give it no role, so a
+team-mate takes over the ball, and walk around it where it lies. Every contact between two robots is
+logged; every fall is reported with what came before it within `COLLISION_FALL_WINDOW_S` (a contact
+with another robot, a push) and whether the robot got up (`TeamFall`).
 
 Frames and units as `runtime.sim.episode`.
 """
@@ -39,6 +43,7 @@ import numpy as np
 
 from runtime.backend import RobotState
 from runtime.robot.model import Robot
+from runtime.safety import SafetyState
 from runtime.sim.episode import EpisodeResult, Outcome
 from runtime.sim.field_scene import place_robot
 from runtime.sim.lockstep import Lockstep
@@ -78,6 +83,15 @@ class TeamMember(SimulatedEpisode):
         self._next_message_s = 0.0
         self._planned: np.ndarray | None = None
         """R's planned poses through the table playing (`planned_robot_poses`), None between tables."""
+        self.down = False
+        """It lies fallen (its supervisor tripped, its get-up runs, or it gave up): its messages say so."""
+
+    @property
+    def falls_s(self) -> list[float]:
+        """When it fell [s]: every fall the get-up sequence started from, else the supervisor's first."""
+        if self.getup is not None:
+            return [event.time_s for event in self.events if event.what == "fell"]
+        return [event.time_s for event in self.player.supervisor.events[:1]]
 
     def step(self) -> Outcome | None:
         """Take the role the team messages give, decide and act (`Episode.step`), tell the team."""
@@ -102,9 +116,23 @@ class TeamMember(SimulatedEpisode):
         )
 
     def tell_team(self, pose: RobotPose | None = None) -> None:
-        """Send the team message now (with `pose` instead of the pose estimate)."""
-        self.link.send(self.time_s, pose)
+        """Send the team message now (with `pose` instead of the pose estimate; flagged fallen while
+        it lies)."""
+        self.link.send(self.time_s, None if self.down else pose, fallen=self.down)
         self._next_message_s = self.time_s + MESSAGE_PERIOD_S
+
+    def tell_team_while_down(self) -> None:
+        """While it lies (its own loop damps it, gets it up, or has ended): the fallen message every
+        `MESSAGE_PERIOD_S` (called after the physics steps, in whichever robot's thread)."""
+        if self.down and self.time_s >= self._next_message_s:
+            self.tell_team()
+
+    def _after_fall(self, detail: str) -> Outcome | None:
+        self.down = True
+        self.tell_team()
+        ended = super()._after_fall(detail)
+        self.down = ended == "fell"
+        return ended
 
     def play(self, primitive: Primitive, decision: Decision) -> Outcome | None:
         self._planned = planned_robot_poses(self.tables[primitive.name])
@@ -115,6 +143,7 @@ class TeamMember(SimulatedEpisode):
 
     def _watch(self, k: int, state: RobotState) -> None:
         super()._watch(k, state)
+        self.down = self.down or self.player.supervisor.state is not SafetyState.RUNNING
         if state.time_s >= self._next_message_s:
             self.tell_team(self._pose_now(k))
 
@@ -128,12 +157,32 @@ class TeamMember(SimulatedEpisode):
         return compose(self.world_model.robot_pose, *relative_pose(self._planned[fed], self._planned[row]))
 
 
+@dataclass(frozen=True)
+class TeamFall:
+    """Robot `robot` fell at `time_s` [s]. Within `COLLISION_FALL_WINDOW_S` before: the start of its
+    last contact with another robot [s] and which robot (None, None: no contact), the start of a push
+    [s] (None: none); and whether it stood up again (the get-up sequence)."""
+
+    time_s: float
+    robot: int
+    contact_s: float | None
+    contact_with: int | None
+    pushed_s: float | None
+    stood_up: bool
+
+    @property
+    def cause(self) -> str:
+        """What the fall followed: "contact with robot j", "push", or "unexplained"."""
+        if self.contact_s is not None:
+            return f"contact with robot {self.contact_with}"
+        return "push" if self.pushed_s is not None else "unexplained"
+
+
 @dataclass
 class TeamEpisodeResult:
     """A team episode: outcome, simulated time [s], which robot's table ended it, every robot's own
     result, role changes (time [s], robot, role), contacts between robots (start [s], end [s], robot,
-    robot), falls (time [s], robot, start of a contact with another robot within
-    `COLLISION_FALL_WINDOW_S` before, or None)."""
+    robot), every fall (`TeamFall`)."""
 
     outcome: Outcome
     time_s: float
@@ -141,7 +190,7 @@ class TeamEpisodeResult:
     robots: list[EpisodeResult]
     role_changes: list[tuple[float, int, Role]] = field(default_factory=list)
     contacts: list[tuple[float, float, int, int]] = field(default_factory=list)
-    falls: list[tuple[float, int, float | None]] = field(default_factory=list)
+    falls: list[TeamFall] = field(default_factory=list)
     final_ball_m: np.ndarray = field(default_factory=lambda: np.zeros(2))
 
     @property
@@ -151,8 +200,9 @@ class TeamEpisodeResult:
 
 class SimulatedTeamEpisode:
     """Robots `0 … n−1` of one team at `starts` (poses in F) and a ball at `ball_m`, in MuJoCo; see the
-    module docstring. `tables`, `keep_frames` (robot 0 only: its recording) and `frame_rate_hz` as
-    `SimulatedEpisode`; every robot's localization starts at its true start."""
+    module docstring. `tables`, `keep_frames` (robot 0 only: its recording), `frame_rate_hz`,
+    `pushes` and `getup_tables` as `SimulatedEpisode` (for every robot); every robot's localization
+    starts at its true start."""
 
     def __init__(
         self,
@@ -166,6 +216,8 @@ class SimulatedTeamEpisode:
         keep_frames: bool = False,
         frame_rate_hz: float = 0.0,
         hysteresis_s: float = HYSTERESIS_S,
+        pushes: bool = False,
+        getup_tables: Mapping[str, JointTable] | None = None,
     ):
         self.robot = robot
         self.starts = list(starts)
@@ -182,6 +234,7 @@ class SimulatedTeamEpisode:
         self._outside_y_m = dimensions.width_m / 2 + dimensions.border_strip_width_m + 1.5
         self._member_arguments = (robot, field_description, vision, tables, ball_m, seed)
         self._keep_frames, self._frame_rate_hz = keep_frames, frame_rate_hz
+        self._pushes, self._getup_tables = pushes, getup_tables
         self.members: list[TeamMember] = []
         self.links: list[TeamLink] = []
         self.team_play = TeamPlayParameters.of_primitives(
@@ -216,6 +269,8 @@ class SimulatedTeamEpisode:
             np.random.default_rng([seed, index]),
             keep_frames=self._keep_frames and index == 0,
             frame_rate_hz=self._frame_rate_hz,
+            pushes=self._pushes,
+            getup_tables=self._getup_tables,
             sim=self.lockstep.backend(index),
         )
         member.link = TeamLink(
@@ -237,7 +292,7 @@ class SimulatedTeamEpisode:
                     return
                 ended = member.step()
                 if ended == "fell":
-                    return  # it lies damped; the others play on
+                    return  # it lies damped (no get-up, or the sequence gave up); the others play on
                 if ended is not None:
                     self._outcome, self._ended_by = ended, index
                     self.lockstep.stop()
@@ -263,31 +318,27 @@ class SimulatedTeamEpisode:
 
     def _result(self) -> TeamEpisodeResult:
         outcome = self._outcome
-        fell_at = {
-            index: member.player.supervisor.events[0].time_s
-            for index, member in enumerate(self.members)
-            if member.player.supervisor.events
-        }
-        if outcome == "time_out" and len(fell_at) == len(self.members):
+        down = {index for index, member in enumerate(self.members) if member.down}
+        if outcome == "time_out" and len(down) == len(self.members):
             outcome = "fell"
         for started_s, ended_s, a, b in sorted(self._touching_now()):
             self.contacts.append((started_s, ended_s, a, b))
         self.contacts.sort()
-        falls = []
-        for index, time_s in sorted(fell_at.items(), key=lambda item: item[1]):
-            near = [
-                started_s
-                for started_s, ended_s, a, b in self.contacts
-                if index in (a, b) and ended_s >= time_s - COLLISION_FALL_WINDOW_S and started_s <= time_s
-            ]
-            falls.append((time_s, index, min(near) if near else None))
+        falls = sorted(
+            (
+                self._fall(index, time_s)
+                for index, member in enumerate(self.members)
+                for time_s in member.falls_s
+            ),
+            key=lambda fall: (fall.time_s, fall.robot),
+        )
         ball = self.members[0].ball_xy_m() if self.members else np.zeros(2)
         return TeamEpisodeResult(
             outcome,
             self.time_s,
             self._ended_by,
             [
-                member.result("fell" if index in fell_at else outcome)
+                member.result("fell" if index in down else outcome)
                 for index, member in enumerate(self.members)
             ],
             sorted(
@@ -300,6 +351,20 @@ class SimulatedTeamEpisode:
             ball,
         )
 
+    def _fall(self, index: int, time_s: float) -> TeamFall:
+        """Robot `index`'s fall at `time_s` with the contact and push before it and whether it got up."""
+        window_s = COLLISION_FALL_WINDOW_S
+        near = [
+            (started_s, b if a == index else a)
+            for started_s, ended_s, a, b in self.contacts
+            if index in (a, b) and ended_s >= time_s - window_s and started_s <= time_s
+        ]
+        events = self.members[index].events
+        pushes = [e.time_s for e in events if e.what == "push" and time_s - window_s <= e.time_s <= time_s]
+        stood = any(e.what == "player_may_continue" and e.time_s > time_s for e in events)
+        contact_s, contact_with = max(near) if near else (None, None)
+        return TeamFall(time_s, index, contact_s, contact_with, max(pushes, default=None), stood)
+
     # -- contacts -------------------------------------------------------------------------------
 
     def _after_step(self) -> None:
@@ -309,9 +374,12 @@ class SimulatedTeamEpisode:
         if self._steps % CONTACT_EVERY:
             return
         self._log_contacts()
+        for index, member in enumerate(self.members):
+            if index not in self.removed:
+                member.tell_team_while_down()
         for index in self.lockstep.resting:
-            events = self.members[index].player.supervisor.events if index < len(self.members) else []
-            if index not in self.removed and events and self.time_s - events[0].time_s >= REMOVE_FALLEN_S:
+            falls_s = self.members[index].falls_s if index < len(self.members) else []
+            if index not in self.removed and falls_s and self.time_s - falls_s[-1] >= REMOVE_FALLEN_S:
                 self._remove(index)
 
     def _remove(self, index: int) -> None:

@@ -9,7 +9,8 @@ soonest behind the ball attacks, the others defend. The hysteresis goes to the r
 attacker's role now (in its last message, or this robot itself; of two claims the lower id's), so
 that all robots count the same one as the current attacker. Each robot judges from its own estimates,
 so two may both find the other faster; when nobody claims the attacker's role, the robot with the
-lowest id takes it. Every role change is kept (`role_changes`).
+lowest id takes it. A robot that lies fallen says so in its messages (`send(fallen=True)`): the
+others give it no role and avoid it where it lies. Every role change is kept (`role_changes`).
 
 Frames and units: field frame F; times [s] on the robot's clock.
 """
@@ -70,13 +71,14 @@ class TeamLink:
         """Send to the team-mates listening on `ports` (at `host`)."""
         self.senders = [TeamSender(port=port, host=host) for port in ports]
 
-    def send(self, now_s: float, pose: RobotPose | None = None) -> None:
+    def send(self, now_s: float, pose: RobotPose | None = None, fallen: bool = False) -> None:
         """This robot's team message (its estimates and role, stamped `now_s`) to every team-mate; `pose`
         instead of the world model's estimate (while a table plays: the estimate moved on by the
-        table's planned motion so far)."""
+        table's planned motion so far); `fallen` while it lies on the ground (no role then)."""
         self.sequence += 1
-        message = self.world_model.team_message(self.robot_id, self.sequence, self.role or Role.NONE)
-        message = replace(message, timestamp_s=now_s)
+        role = Role.NONE if fallen else self.role or Role.NONE
+        message = self.world_model.team_message(self.robot_id, self.sequence, role)
+        message = replace(message, timestamp_s=now_s, fallen=fallen)
         if pose is not None:
             message = replace(message, x_m=pose.x_m, y_m=pose.y_m, yaw_rad=pose.yaw_rad)
         for sender in self.senders:
@@ -92,7 +94,7 @@ class TeamLink:
                 self._previous[message.robot_id] = kept.message
             self.world_model.ingest(message, now_s)
             self.received += 1
-        heard = self.world_model.active_team_mates()
+        heard = [mate for mate in self.world_model.active_team_mates() if not mate.message.fallen]
         claims = [mate.message.robot_id for mate in heard if mate.message.role is Role.ATTACKER]
         if self.role is Role.ATTACKER:
             claims.append(self.robot_id)
@@ -108,8 +110,8 @@ class TeamLink:
 
     def mates(self) -> list[Mate]:
         """Every team-mate heard from within `SILENT_MATE_KEPT_S`, where its last message put it, moving
-        at the velocity of its last two messages; standing when it has been silent for the team timeout
-        (for giving way: a mate that fell lies where it last was)."""
+        at the velocity of its last two messages; standing when it says it fell or has been silent for
+        the team timeout (for giving way: a mate that fell lies where it last was)."""
         mates = []
         for robot_id, mate in sorted(self.world_model.team.items()):
             if self.world_model.time_s - mate.received_s > SILENT_MATE_KEPT_S:
@@ -118,9 +120,9 @@ class TeamLink:
             xy = np.array([latest.x_m, latest.y_m])
             velocity = np.zeros(2)
             silent = self.world_model.time_s - mate.received_s > self.world_model.team_timeout_s
-            if previous is not None and not silent:
+            if previous is not None and not silent and not latest.fallen:
                 velocity = (xy - [previous.x_m, previous.y_m]) / (latest.timestamp_s - previous.timestamp_s)
-            mates.append(Mate(robot_id, xy, Role(latest.role), velocity))
+            mates.append(Mate(robot_id, xy, Role(latest.role), velocity, latest.fallen))
         return mates
 
     def close(self) -> None:

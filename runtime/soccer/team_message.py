@@ -9,7 +9,7 @@ Wire format (64 bytes, little-endian, `struct` format `MESSAGE_FORMAT`; every le
 | 4      | uint8   | version            | `VERSION` (1); a reader refuses other versions             |
 | 5      | uint8   | robot_id           | the sender's number in its team, 0..255                    |
 | 6      | uint8   | role               | `Role`                                                     |
-| 7      | uint8   | flags              | bit 0: the ball estimate is valid                          |
+| 7      | uint8   | flags              | bit 0: the ball estimate is valid; bit 1: the sender fell  |
 | 8      | uint32  | sequence           | counts the sender's messages (wraps at 2³²)                |
 | 12     | float64 | timestamp_s        | the sender's clock when sent [s]                           |
 | 20     | float32 | pose x, y, yaw     | the sender's pose estimate [m, m, rad]                     |
@@ -55,6 +55,7 @@ MESSAGE_SIZE = _BODY.size + _CRC.size
 DEFAULT_PORT = 10_210
 LOOPBACK = "127.0.0.1"
 FLAG_BALL_VALID = 0x01
+FLAG_FALLEN = 0x02
 
 
 class Role(IntEnum):
@@ -85,6 +86,8 @@ class TeamMessage:
     ball_vy_m_s: float = 0.0
     ball_confidence: float = 0.0
     ball_age_s: float = math.inf
+    fallen: bool = False
+    """The sender lies on the ground (its get-up sequence runs, or it gave up): no role, an obstacle."""
 
 
 def _check(message: TeamMessage) -> None:
@@ -135,7 +138,7 @@ def _pack(message: TeamMessage, role: Role) -> bytes:
         VERSION,
         message.robot_id,
         int(role),
-        FLAG_BALL_VALID if message.ball_valid else 0,
+        (FLAG_BALL_VALID if message.ball_valid else 0) | (FLAG_FALLEN if message.fallen else 0),
         message.sequence,
         message.timestamp_s,
         message.x_m,
@@ -186,6 +189,7 @@ def decode(data: bytes) -> TeamMessage:
         ball_vy_m_s=bvy,
         ball_confidence=ball_confidence,
         ball_age_s=ball_age,
+        fallen=bool(flags & FLAG_FALLEN),
     )
     _check(message)
     return message

@@ -123,14 +123,17 @@ def team_roles(
     parameters: TeamPlayParameters | None = None,
 ) -> dict[int, Role]:
     """`assign_roles` for this robot (`robot_id`, at its own pose estimate) and the team-mates heard
-    from within the team timeout (at the poses their messages carry), around the world model's ball
-    (its own, else a team-mate's). Empty when nobody knows where the ball is."""
+    from within the team timeout that stand (at the poses their messages carry; a fallen one plays no
+    role), around the world model's ball (its own, else a team-mate's). Empty when nobody knows where
+    the ball is."""
     ball = world_model.ball()
     if ball is None:
         return {}
     poses = {robot_id: world_model.robot_pose}
     for mate in world_model.active_team_mates():
         message = mate.message
+        if message.fallen:
+            continue
         poses[message.robot_id] = RobotPose(message.x_m, message.y_m, message.yaw_rad)
     return assign_roles(poses, ball.position_m, goal_m, attacker, parameters)
 
@@ -149,17 +152,21 @@ YIELD_DISTANCE_M = 1.2
 
 @dataclass(frozen=True)
 class Mate:
-    """A team-mate as its messages put it: robot id, (x, y) in F now [m], role, and its velocity in F
-    from its last two messages [m/s] (zero when unknown or silent)."""
+    """A team-mate as its messages put it: robot id, (x, y) in F now [m], role, its velocity in F
+    from its last two messages [m/s] (zero when unknown or silent), and whether it lies fallen (an
+    obstacle with no right of way)."""
 
     robot_id: int
     xy_m: np.ndarray
     role: Role
     velocity_m_s: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    fallen: bool = False
 
     def has_way_over(self, robot_id: int, role: Role) -> bool:
-        """Whether this mate has the right of way over robot `robot_id` playing `role`: the attacker
-        over the others, else the lower robot id."""
+        """Whether this mate has the right of way over robot `robot_id` playing `role`: none when it
+        lies fallen, else the attacker over the others, else the lower robot id."""
+        if self.fallen:
+            return False
         attacks, mine = self.role is Role.ATTACKER, role is Role.ATTACKER
         return (attacks and not mine) or (attacks == mine and self.robot_id < robot_id)
 

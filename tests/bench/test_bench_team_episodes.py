@@ -3,8 +3,8 @@
 robot starts, with the same ball; its team-mate at a seeded random place).
 
 Asserted (issue 17's bar): the team scores at least as often as the one robot and faster (median time
-to goal), with no own goal, and no robot of the team falls (a fall would be reported with the contact
-between the robots before it, `TeamSummary.falls`). Reported: goals and times both ways, kicks per
+to goal), with no own goal, and no robot of the team falls (a fall would be reported with its cause,
+the contact between the robots or the push before it, `TeamSummary.falls`). Reported: goals and times both ways, kicks per
 robot, role changes, contacts between the robots, the wall time. About 12 minutes on 2 cores. Run with
 `make bench`.
 """
@@ -35,10 +35,15 @@ def test_two_robots_score_as_often_as_one_and_faster(soccer_tables: Path, tmp_pa
         print(
             f"{name}: {len(times)} of {EPISODES} goals, median {np.median(times) if times else float('nan'):.0f} s"
         )
-    falls = [(e["index"], *fall) for e in team for fall in e["team"]["falls"]]
+    falls = [
+        (e["index"], round(fall["time_s"], 1), fall["robot"], fall["cause"], fall["stood_up"])
+        for e in team
+        for fall in e["team"]["falls"]
+    ]
     contacts = sum(len(e["team"]["contacts"]) for e in team)
     print(
-        f"two robots: {contacts} contacts between the robots, falls (episode, time, robot, contact): {falls}"
+        f"two robots: {contacts} contacts between the robots, falls (episode, time, robot, cause, got up): "
+        f"{falls}"
     )
     assert not any(e["outcome"] == "own_goal" for e in (*alone, *team))
     assert len(goals["two robots"]) >= len(goals["one robot"])

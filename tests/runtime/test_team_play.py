@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -113,6 +114,24 @@ def test_two_robots_agree_on_their_roles_over_udp() -> None:
     assert roles[1] == roles[2] == {1: Role.ATTACKER, 2: Role.DEFENDER}, roles
     ball = np.array([-1.0, 0.5])
     assert time_to_ball_s(poses[1], ball, GOAL, P) < time_to_ball_s(poses[2], ball, GOAL, P)
+
+
+def test_a_fallen_mate_plays_no_role_and_has_no_right_of_way() -> None:
+    """A mate whose message says it fell (it lies where it says, getting up) is left out of the roles:
+    the robot attacks though the mate lies nearer the ball; its last pose still counts as an obstacle
+    that does not move, and it never has the right of way."""
+    world = _world(RobotPose(-3.0, 1.0, 0.0))
+    world.observe_ball(np.array([2.0, -0.5]), 1.0)  # at (-1.0, 0.5) in F
+    world.predict(1.0)
+    mate = world.team_message(robot_id=2, sequence=1, role=Role.ATTACKER)
+    near = replace(mate, x_m=-1.8, y_m=0.55, yaw_rad=0.0)
+    world.ingest(near, received_s=1.0)
+    assert team_roles(world, 1, GOAL) == {1: Role.DEFENDER, 2: Role.ATTACKER}  # standing, it attacks
+    world.ingest(replace(near, sequence=2, role=Role.NONE, fallen=True), received_s=1.0)
+    assert team_roles(world, 1, GOAL) == {1: Role.ATTACKER}
+    lying = Mate(2, np.array([-1.5, 0.5]), Role.ATTACKER, fallen=True)
+    assert not lying.has_way_over(1, Role.DEFENDER)
+    assert Mate(2, np.array([-1.5, 0.5]), Role.ATTACKER).has_way_over(1, Role.DEFENDER)
 
 
 WALKS = [

@@ -148,6 +148,9 @@ def test_message_round_trip_and_layout() -> None:
     assert struct.unpack_from("<I", data, 8)[0] == 41
     assert struct.unpack_from("<I", data, 60)[0] == zlib.crc32(data[:60])
     assert decode(data) == message  # every number chosen exactly representable in float32
+    assert data[7] == 0x01  # flags: the ball is valid
+    fallen = encode(_message(fallen=True))
+    assert fallen[7] == 0x03 and decode(fallen).fallen and not decode(data).fallen
 
 
 def test_refusals_are_typed() -> None:

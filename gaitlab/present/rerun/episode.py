@@ -86,7 +86,7 @@ def record_episode(
     for frame in episode.frames:
         _log_frame(rec, episode, frame)
     _log_steps(rec, episode, result)
-    _log_events(rec, episode)
+    log_events(rec, episode)
     _log_tracking(rec, episode)
     if more is not None:
         more(rec)
@@ -258,14 +258,14 @@ def _view_wedge(episode: SimulatedEpisode, frame: Frame, truth: np.ndarray) -> n
     return np.array([edges[0], apex, edges[1]])
 
 
-def _log_events(rec: rr.RecordingStream, episode: SimulatedEpisode) -> None:
+def log_events(rec: rr.RecordingStream, episode: SimulatedEpisode, entity: str = "strategy/robot") -> None:
     """Pushes, falls and the steps of getting up (`gaitlab episodes --push`), beside the decisions."""
     import rerun as rr
 
     for event in episode.events:
         rec.set_time(TIMELINE, duration=event.time_s)
         level = "WARN" if event.what in ("push", "fell", "get_up_failed", "gave_up") else "INFO"
-        rec.log("strategy/robot", rr.TextLog(f"{event.what}: {event.detail}", level=level))
+        rec.log(entity, rr.TextLog(f"{event.what}: {event.detail}", level=level))
 
 
 def _log_steps(rec: rr.RecordingStream, episode: SimulatedEpisode, result: EpisodeResult) -> None:

@@ -8,10 +8,10 @@ detections, particles, decisions, estimate errors, under `field/robot`, `camera`
     field/robot{i}/trail       its whole true path (static)
     field/robot{i}/messages    where robot i's team messages put it (a white arrow), as sent
     field/robot/messages       the same for robot 0
-    strategy/robot{i}          robot i's decisions ("robot i: state: table (why)")
+    strategy/robot{i}          robot i's decisions ("robot i: state: table (why)"), pushes, falls, get-up steps
     strategy/team/roles        every role change ("robot i: attacker")
     strategy/team/messages     every team message sent (sender, sequence, pose, ball, role)
-    strategy/team/contacts     contacts between robots and falls (with the contact before a fall)
+    strategy/team/contacts     contacts between robots and falls (with their cause, and whether the robot got up)
     plots/role/robot{i}        1 while robot i attacks, 2 while it defends
 """
 
@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from gaitlab.present.rerun.episode import ARROW_M, ESTIMATE_RGB, TIMELINE, record_episode
+from gaitlab.present.rerun.episode import ARROW_M, ESTIMATE_RGB, TIMELINE, log_events, record_episode
 from runtime.soccer.team_message import Role
 
 if TYPE_CHECKING:
@@ -66,14 +66,16 @@ def _log_team(rec: rr.RecordingStream, team: SimulatedTeamEpisode, result: TeamE
             "strategy/team/contacts",
             rr.TextLog(f"robots {a} and {b} touch for {ended_s - started_s:.2f} s", level="WARN"),
         )
-    for time_s, index, contact_s in result.falls:
-        rec.set_time(TIMELINE, duration=time_s)
-        why = (
-            "no contact with another robot before"
-            if contact_s is None
-            else f"after a contact at {contact_s:.1f} s"
+    for fall in result.falls:
+        rec.set_time(TIMELINE, duration=fall.time_s)
+        why = fall.cause + ("" if fall.contact_s is None else f" at {fall.contact_s:.1f} s")
+        rec.log(
+            "strategy/team/contacts",
+            rr.TextLog(
+                f"robot {fall.robot} fell ({why}; {'got up' if fall.stood_up else 'stayed down'})",
+                level="ERROR",
+            ),
         )
-        rec.log("strategy/team/contacts", rr.TextLog(f"robot {index} fell ({why})", level="ERROR"))
 
 
 def _log_mate(rec: rr.RecordingStream, index: int, member: TeamMember) -> None:
@@ -102,6 +104,7 @@ def _log_mate(rec: rr.RecordingStream, index: int, member: TeamMember) -> None:
             rr.LineStrips2D([position], radii=0.015, colors=colour, draw_order=10),
             static=True,
         )
+    log_events(rec, member, f"strategy/robot{index}")
     for step in member.steps:
         rec.set_time(TIMELINE, duration=step.time_s)
         decision = step.decision
@@ -138,7 +141,8 @@ def _log_messages(rec: rr.RecordingStream, index: int, member: TeamMember) -> No
         rec.log(
             "strategy/team/messages",
             rr.TextLog(
-                f"robot {index} #{message.sequence} ({Role(message.role).name.lower()}): at "
+                f"robot {index} #{message.sequence} ({Role(message.role).name.lower()}"
+                f"{', fallen' if message.fallen else ''}): at "
                 f"({message.x_m:+.2f}, {message.y_m:+.2f}, {np.degrees(message.yaw_rad):+.0f}°), {ball}"
             ),
         )
