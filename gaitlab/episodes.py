@@ -147,6 +147,9 @@ class EpisodeSpec:
     mates_xy_yaw: tuple[tuple[float, float, float], ...] = ()
     """The team-mates' starts in F (x, y [m], yaw [rad]): none for one robot; else a team episode in
     one scene (`gaitlab.team_episodes`), the robot above being robot 0."""
+    opponents_xy_yaw: tuple[tuple[float, float, float], ...] = ()
+    """Opponents' starts in F (x, y [m], yaw [rad]): robots of the other side in the scene, moving
+    obstacles (`runtime.sim.team_opponent`); with any, the episode is a team episode."""
 
 
 @dataclass(frozen=True)
@@ -223,7 +226,7 @@ def run_episode(spec: EpisodeSpec) -> EpisodeSummary:
     """Run one episode (in this process, where MuJoCo renders headless unless MUJOCO_GL says otherwise;
     it must be set before mujoco is first imported) and summarize it."""
     os.environ.setdefault("MUJOCO_GL", "egl")
-    if spec.mates_xy_yaw:
+    if spec.mates_xy_yaw or spec.opponents_xy_yaw:
         from gaitlab.team_episodes import run_team_episode
 
         return run_team_episode(spec)
@@ -320,16 +323,26 @@ def episode_specs(
     push: bool = False,
     getup_tables: dict[str, Path] | None = None,
     robots: int = 1,
+    opponents: int = 0,
 ) -> list[EpisodeSpec]:
     """`count` episodes from `runtime.sim.episode.random_starts(seed)`; the first is recorded if `record`.
     With `robots` > 1 the team-mates start at seeded random places (`mate_starts`), the first robot
-    where it would start alone."""
+    where it would start alone; `opponents` at seeded random places in the half they defend
+    (`opponent_starts`)."""
     from runtime.sim.episode import random_starts
-    from runtime.sim.team_episode import mate_starts
+    from runtime.sim.team_episode import mate_starts, opponent_starts
     from runtime.soccer.field import load_field
 
     field_description = load_field(field_name)
     starts = random_starts(field_description, count, seed)
+    mates = [
+        mate_starts(field_description, robot, ball, robots - 1, seed * 1000 + index)
+        for index, (robot, ball) in enumerate(starts)
+    ]
+    others = [
+        opponent_starts(field_description, [robot, *team], ball, opponents, seed * 1000 + index)
+        for (robot, ball), team, index in zip(starts, mates, range(count), strict=True)
+    ]
     return [
         EpisodeSpec(
             index,
@@ -346,10 +359,8 @@ def episode_specs(
             frame_rate_hz,
             push,
             {name: str(path) for name, path in (getup_tables or {}).items()},
-            tuple(
-                (mate.x_m, mate.y_m, mate.yaw_rad)
-                for mate in mate_starts(field_description, robot, ball, robots - 1, seed * 1000 + index)
-            ),
+            tuple((mate.x_m, mate.y_m, mate.yaw_rad) for mate in mates[index]),
+            tuple((other.x_m, other.y_m, other.yaw_rad) for other in others[index]),
         )
         for index, (robot, ball) in enumerate(starts)
     ]

@@ -3,7 +3,8 @@ scene (`runtime.sim.simulated_team_episode`), summarized as `gaitlab.episodes.Ep
 `TeamSummary`.
 
 Robot 0 starts where the one-robot episode of the same seed and index starts, with the same ball; the
-team-mates start at seeded random places (`EpisodeSpec.mates_xy_yaw`). So `gaitlab episodes --robots 1`
+team-mates start at seeded random places (`EpisodeSpec.mates_xy_yaw`), the opponents (`--opponents`)
+at seeded random places in the half they defend (`EpisodeSpec.opponents_xy_yaw`). So `gaitlab episodes --robots 1`
 and `--robots 2` with the same `--seed` compare one robot with the same robot helped by a team-mate.
 """
 
@@ -18,6 +19,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from gaitlab.episodes import EpisodeSpec, EpisodeSummary
     from runtime.sim.simulated_team_episode import SimulatedTeamEpisode, TeamEpisodeResult
+    from runtime.soccer.field import RobotPose
 
 
 @dataclass(frozen=True)
@@ -34,6 +36,17 @@ class RobotSummary:
     localization_error_m: float
     messages_sent: int
     messages_received: int
+
+
+@dataclass(frozen=True)
+class OpponentSummary:
+    """An opponent of a team episode (`runtime.sim.team_opponent`): start and end in F (x, y [m], yaw
+    [rad]), decisions, when it fell [s] (None: it did not)."""
+
+    start_xy_yaw: tuple[float, float, float]
+    final_xy_yaw: tuple[float, float, float]
+    decisions: int
+    fell_s: float | None
 
 
 @dataclass(frozen=True)
@@ -58,13 +71,15 @@ class FallSummary:
 class TeamSummary:
     """A team episode: every robot, which robot's table ended it (None: the time), every role change
     (time [s], robot, "attacker" | "defender"), every contact between two robots (start [s], end [s],
-    robot, robot), every fall with its cause (`FallSummary`)."""
+    robot, robot; the opponents are robots n, n+1, ... after the n of the team), every fall of a robot
+    of the team with its cause (`FallSummary`), the opponents."""
 
     robots: list[RobotSummary]
     ended_by: int | None
     role_changes: list[tuple[float, int, str]]
     contacts: list[tuple[float, float, int, int]]
     falls: list[FallSummary]
+    opponents: list[OpponentSummary]
 
     @property
     def failed(self) -> bool:
@@ -82,9 +97,14 @@ class TeamSummary:
             + (", got up)" if fall.stood_up else ", stayed down)")
             for fall in self.falls
         )
+        opponents = "".join(
+            f"; opponent {index} fell at {opponent.fell_s:.0f} s"
+            for index, opponent in enumerate(self.opponents)
+            if opponent.fell_s is not None
+        )
         return (
             f"; team: kicks {kicks} by robot, {len(self.role_changes)} role changes, "
-            f"{len(self.contacts)} contacts between robots" + falls
+            f"{len(self.contacts)} contacts between robots" + falls + opponents
         )
 
 
@@ -115,6 +135,7 @@ def run_team_episode(spec: EpisodeSpec) -> EpisodeSummary:
         getup_tables={name: read_table(Path(path)) for name, path in spec.getup_tables.items()}
         if spec.push
         else None,
+        opponents=[RobotPose(*other) for other in spec.opponents_xy_yaw],
     )
     result = team.run(spec.time_limit_s)
     if spec.record is not None:
@@ -124,10 +145,15 @@ def run_team_episode(spec: EpisodeSpec) -> EpisodeSummary:
     return _summary(spec, team, result, time.perf_counter() - started)
 
 
+def _xy_yaw(pose: RobotPose) -> tuple[float, float, float]:
+    return (pose.x_m, pose.y_m, pose.yaw_rad)
+
+
 def _summary(
     spec: EpisodeSpec, team: SimulatedTeamEpisode, result: TeamEpisodeResult, wall_s: float
 ) -> EpisodeSummary:
     from gaitlab.episodes import EpisodeSummary
+    from runtime.sim.team_opponent import true_pose
 
     members = team.members
     robots = []
@@ -188,6 +214,12 @@ def _summary(
             [
                 FallSummary(fall.time_s, fall.robot, fall.cause, fall.contact_s, fall.stood_up)
                 for fall in result.falls
+            ],
+            [
+                OpponentSummary(
+                    start, _xy_yaw(true_pose(opponent.sim)), len(opponent.decisions), opponent.fell_s
+                )
+                for start, opponent in zip(spec.opponents_xy_yaw, team.opponents, strict=True)
             ],
         ),
     )

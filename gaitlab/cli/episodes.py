@@ -28,6 +28,8 @@ if TYPE_CHECKING:
 
 MAX_TEAM = 4
 """Most robots `--robots` takes (an adult-size team; measured with 2)."""
+MAX_OPPONENTS = 2
+"""Most robots `--opponents` takes (measured with 1)."""
 DETECTION_RANGES_M = ((0.0, 1.0), (1.0, 2.0), (2.0, 4.0), (4.0, math.inf))
 """Ranges of the ball-detection summary [m]."""
 
@@ -88,6 +90,15 @@ def register(commands: Subcommands) -> None:
         help=f"robots of one team in one scene, 1 to {MAX_TEAM}: robot 0 starts where it would alone, the "
         "others at random; roles by time to the ball, team messages over loopback UDP (default: 1)",
     )
+    episodes.add_argument(
+        "--opponents",
+        type=int,
+        default=0,
+        metavar="N",
+        help=f"robots of the other side in the scene, 0 to {MAX_OPPONENTS}: moving obstacles that block the "
+        "way to the goal the team attacks (never kick), colliding physically; the team keeps clear of "
+        "them (default: 0)",
+    )
     episodes.set_defaults(run=run)
 
 
@@ -110,6 +121,7 @@ def run(args: argparse.Namespace) -> int:
         frame_rate_hz=args.frame_rate,
         push=args.push,
         robots=args.robots,
+        opponents=args.opponents,
     )
 
 
@@ -129,6 +141,7 @@ def run_episodes(
     frame_rate_hz: float = 0.0,
     push: bool = False,
     robots: int = 1,
+    opponents: int = 0,
 ) -> int:
     """Run the episodes, print each as it ends and the score; write `json_out`. Exit 1 on a fall or an
     own goal."""
@@ -140,7 +153,9 @@ def run_episodes(
         raise UsageError(f"--time-limit must be positive, found {time_limit_s}")
     if not 1 <= robots <= MAX_TEAM:
         raise UsageError(f"--robots must be 1 to {MAX_TEAM}, found {robots}")
-    if robots > 1 and (role != "attacker" or pose_error is not None):
+    if not 0 <= opponents <= MAX_OPPONENTS:
+        raise UsageError(f"--opponents must be 0 to {MAX_OPPONENTS}, found {opponents}")
+    if (robots > 1 or opponents) and (role != "attacker" or pose_error is not None):
         raise UsageError(
             "--role and --pose-error are for one robot: a team's robots take their roles themselves"
         )
@@ -165,8 +180,10 @@ def run_episodes(
         push,
         getup_tables,
         robots,
+        opponents,
     )
-    players = f"team-of-{robots}" if robots > 1 else role
+    players = f"team-of-{robots}" if robots > 1 or opponents else role
+    players += f" against {opponents} opponent(s)" if opponents else ""
     print(
         f"{count} {players} episode(s) in MuJoCo, up to {time_limit_s:.0f} s each, {jobs} worker(s); tables from {tables_folder}/",
         flush=True,

@@ -56,6 +56,28 @@ and its position spread grows by 5 cm per √s, so that the next detection of a 
 counts more than the old estimate (in a 5 s step the spread grows by 11 cm)."""
 
 
+def field_strategy_parameters(
+    field_description: FieldDescription, attacks_plus_x: bool = True
+) -> StrategyParameters:
+    """The strategy's goals and play area on the field: the aim half the goal's depth into the goal at
+    +x (not on its line), the own goal's centre at −x, the play area `PLAY_AREA_*_CLEARANCE_M` inside
+    the goal lines and the carpet's edge; with `attacks_plus_x` False the goals swap (the other side)."""
+    referee = Referee.of(field_description)
+    half = referee.half_length_m
+    sign = 1.0 if attacks_plus_x else -1.0
+    return StrategyParameters(
+        goal_m=(sign * (half + field_description.goals.depth_m / 2), 0.0),
+        own_goal_m=(-sign * half, 0.0),
+        ball_radius_m=referee.ball_radius_m,
+        play_area_half_m=(
+            half - PLAY_AREA_GOAL_CLEARANCE_M,
+            referee.half_width_m
+            + field_description.dimensions.border_strip_width_m
+            - PLAY_AREA_BORDER_CLEARANCE_M,
+        ),
+    )
+
+
 def load_primitives(folder: Path | str, names: Sequence[str] | None = None) -> list[Primitive]:
     """`Primitive`s of the joint tables `*.table.npz` in `folder` (only `names` if given), named by file."""
     folder = Path(folder)
@@ -169,22 +191,7 @@ class Episode:
         self.field = field_description
         self.referee = Referee.of(field_description)
         self.primitives: Mapping[str, Primitive] = {p.name: p for p in primitives}
-        half = self.referee.half_length_m
-        self.strategy = Strategy(
-            primitives,
-            role,
-            StrategyParameters(
-                goal_m=(half + field_description.goals.depth_m / 2, 0.0),  # into the goal, not its line
-                own_goal_m=(-half, 0.0),
-                ball_radius_m=self.referee.ball_radius_m,
-                play_area_half_m=(
-                    half - PLAY_AREA_GOAL_CLEARANCE_M,
-                    self.referee.half_width_m
-                    + field_description.dimensions.border_strip_width_m
-                    - PLAY_AREA_BORDER_CLEARANCE_M,
-                ),
-            ),
-        )
+        self.strategy = Strategy(primitives, role, field_strategy_parameters(field_description))
         self.world_model = world_model
         self.steps: list[EpisodeStep] = []
         self.tables_played = 0

@@ -35,7 +35,7 @@ Frames and units as `runtime.sim.episode`.
 from __future__ import annotations
 
 import functools
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -48,6 +48,7 @@ from runtime.sim.episode import EpisodeResult, Outcome
 from runtime.sim.field_scene import place_robot
 from runtime.sim.lockstep import Lockstep
 from runtime.sim.simulated_episode import SimulatedEpisode
+from runtime.sim.team_opponent import Opponent, true_pose
 from runtime.sim.team_scene import build_team_scene, place_team, robot_prefix, team_sims
 from runtime.soccer.decision import Decision
 from runtime.soccer.field import FieldDescription, RobotPose
@@ -56,7 +57,7 @@ from runtime.soccer.odometry import planned_robot_poses, relative_pose
 from runtime.soccer.primitive import Primitive
 from runtime.soccer.team_link import TeamLink
 from runtime.soccer.team_message import Role
-from runtime.soccer.team_play import TeamPlayParameters, give_way
+from runtime.soccer.team_play import Mate, TeamPlayParameters, give_way
 from runtime.soccer.vision import VisionConfig
 from runtime.table import JointTable
 
@@ -80,6 +81,8 @@ class TeamMember(SimulatedEpisode):
 
     def __init__(self, *args: Any, **kwargs: Any):
         super().__init__(*args, **kwargs)
+        self.obstacles: Callable[[], list[Mate]] = list
+        """Opponents to keep clear of, as the team sees them (`SimulatedTeamEpisode._opponents_seen`)."""
         self._next_message_s = 0.0
         self._planned: np.ndarray | None = None
         """R's planned poses through the table playing (`planned_robot_poses`), None between tables."""
@@ -111,7 +114,7 @@ class TeamMember(SimulatedEpisode):
             self.link.robot_id,
             self.link.role or Role.ATTACKER,
             list(self.primitives.values()),
-            self.link.mates(),
+            [*self.link.mates(), *self.obstacles()],
             functools.partial(self.strategy.stays_in_play, pose),
         )
 
@@ -160,19 +163,20 @@ class TeamMember(SimulatedEpisode):
 @dataclass(frozen=True)
 class TeamFall:
     """Robot `robot` fell at `time_s` [s]. Within `COLLISION_FALL_WINDOW_S` before: the start of its
-    last contact with another robot [s] and which robot (None, None: no contact), the start of a push
-    [s] (None: none); and whether it stood up again (the get-up sequence)."""
+    last contact with another robot [s] and which ("robot j" of the team, "opponent j"; None, None: no
+    contact), the start of a push [s] (None: none); and whether it stood up again (the get-up)."""
 
     time_s: float
     robot: int
     contact_s: float | None
-    contact_with: int | None
+    contact_with: str | None
     pushed_s: float | None
     stood_up: bool
 
     @property
     def cause(self) -> str:
-        """What the fall followed: "contact with robot j", "push", or "unexplained"."""
+        """What the fall followed: "contact with robot j", "contact with opponent j", "push", or
+        "unexplained"."""
         if self.contact_s is not None:
             return f"contact with robot {self.contact_with}"
         return "push" if self.pushed_s is not None else "unexplained"
@@ -202,7 +206,9 @@ class SimulatedTeamEpisode:
     """Robots `0 … n−1` of one team at `starts` (poses in F) and a ball at `ball_m`, in MuJoCo; see the
     module docstring. `tables`, `keep_frames` (robot 0 only: its recording), `frame_rate_hz`,
     `pushes` and `getup_tables` as `SimulatedEpisode` (for every robot); every robot's localization
-    starts at its true start."""
+    starts at its true start. `opponents`: the starts of robots of the other side
+    (`runtime.sim.team_opponent`; robots n, n+1, ... of the scene), which the team keeps clear of
+    where they stand (`_opponents_seen`)."""
 
     def __init__(
         self,
@@ -218,14 +224,17 @@ class SimulatedTeamEpisode:
         hysteresis_s: float = HYSTERESIS_S,
         pushes: bool = False,
         getup_tables: Mapping[str, JointTable] | None = None,
+        opponents: Sequence[RobotPose] = (),
     ):
         self.robot = robot
         self.starts = list(starts)
+        self.opponent_starts = list(opponents)
+        everyone = [*self.starts, *self.opponent_starts]
         model = build_team_scene(
-            robot, field_description, ball_m, len(self.starts), vision.camera, robot.camera_frames[:2]
+            robot, field_description, ball_m, len(everyone), vision.camera, robot.camera_frames[:2]
         ).compile()
-        sims = team_sims(robot, model, len(self.starts))
-        place_team(sims, self.starts)
+        sims = team_sims(robot, model, len(everyone))
+        place_team(sims, everyone)
         self.model, self.data = model, sims[0].data
         self.lockstep = Lockstep(sims, after_step=self._after_step)
         self.removed: dict[int, float] = {}
@@ -237,11 +246,12 @@ class SimulatedTeamEpisode:
         self._pushes, self._getup_tables = pushes, getup_tables
         self.members: list[TeamMember] = []
         self.links: list[TeamLink] = []
+        self.opponents: list[Opponent] = []
         self.team_play = TeamPlayParameters.of_primitives(
             [Primitive.from_metadata(name, table.metadata) for name, table in tables.items()], hysteresis_s
         )
         self._geom_robot = np.full(model.ngeom, -1)
-        for index in range(len(self.starts)):
+        for index in range(len(everyone)):
             prefix = robot_prefix(index)
             for geom in range(model.ngeom):
                 if model.body(int(model.geom_bodyid[geom])).name.startswith(prefix):
@@ -276,8 +286,31 @@ class SimulatedTeamEpisode:
         member.link = TeamLink(
             index, member.world_model, np.array(member.strategy.parameters.goal_m), self.team_play
         )
+        member.obstacles = self._opponents_seen
         self.members.append(member)
         self.links.append(member.link)
+
+    def _build_opponent(self, index: int) -> None:
+        """Opponent `index` (robot `len(starts) + index` of the scene)."""
+        robot, field_description, _, tables, _, _ = self._member_arguments
+        sim = self.lockstep.backend(len(self.starts) + index)
+        self.opponents.append(Opponent(robot, sim, tables, field_description))
+
+    def _opponents_seen(self) -> list[Mate]:
+        """The opponents on the field where they stand, for giving way (from the simulation: the
+        robots' vision does not detect robots; a robot detector would give these)."""
+        team = len(self.starts)
+        return [
+            Mate(team + index, np.array([pose.x_m, pose.y_m]), Role.NONE, opponent=True)
+            for index, opponent in enumerate(self.opponents)
+            if team + index not in self.removed
+            for pose in (true_pose(opponent.sim),)
+        ]
+
+    def _play_opponent(self, index: int, time_limit_s: float) -> None:
+        """Opponent `index`'s loop, in its thread, while a robot of the team plays."""
+        team = range(len(self.starts))
+        self.opponents[index].run(time_limit_s, lambda: any(i not in self.lockstep.resting for i in team))
 
     def _play(self, index: int, time_limit_s: float, max_decisions: int) -> None:
         """Robot `index`'s loop, in its thread; its renderer is closed there too."""
@@ -302,11 +335,17 @@ class SimulatedTeamEpisode:
 
     def run(self, time_limit_s: float = 900.0, max_decisions: int = 1000) -> TeamEpisodeResult:
         """Play until a goal, an own goal, the time limit, or every robot fell (module docstring)."""
-        count = len(self.starts)
+        count, others = len(self.starts), range(len(self.opponent_starts))
         try:
             outcomes = self.lockstep.run(
-                [functools.partial(self._play, i, time_limit_s, max_decisions) for i in range(count)],
-                [functools.partial(self._build_member, i) for i in range(count)],
+                [
+                    *(functools.partial(self._play, i, time_limit_s, max_decisions) for i in range(count)),
+                    *(functools.partial(self._play_opponent, j, time_limit_s) for j in others),
+                ],
+                [
+                    *(functools.partial(self._build_member, i) for i in range(count)),
+                    *(functools.partial(self._build_opponent, j) for j in others),
+                ],
             )
         finally:
             for link in self.links:
@@ -362,8 +401,15 @@ class SimulatedTeamEpisode:
         events = self.members[index].events
         pushes = [e.time_s for e in events if e.what == "push" and time_s - window_s <= e.time_s <= time_s]
         stood = any(e.what == "player_may_continue" and e.time_s > time_s for e in events)
-        contact_s, contact_with = max(near) if near else (None, None)
-        return TeamFall(time_s, index, contact_s, contact_with, max(pushes, default=None), stood)
+        contact_s, other = max(near) if near else (None, None)
+        return TeamFall(time_s, index, contact_s, self._name(other), max(pushes, default=None), stood)
+
+    def _name(self, index: int | None) -> str | None:
+        """ "robot i" for robot `index` of the team, "opponent j" for an opponent."""
+        if index is None:
+            return None
+        team = len(self.starts)
+        return f"robot {index}" if index < team else f"opponent {index - team}"
 
     # -- contacts -------------------------------------------------------------------------------
 
@@ -378,9 +424,17 @@ class SimulatedTeamEpisode:
             if index not in self.removed:
                 member.tell_team_while_down()
         for index in self.lockstep.resting:
-            falls_s = self.members[index].falls_s if index < len(self.members) else []
+            falls_s = self._falls_s(index)
             if index not in self.removed and falls_s and self.time_s - falls_s[-1] >= REMOVE_FALLEN_S:
                 self._remove(index)
+
+    def _falls_s(self, index: int) -> list[float]:
+        """When robot `index` of the scene fell (a team member or an opponent) [s]."""
+        team = len(self.starts)
+        if index < team:
+            return self.members[index].falls_s if index < len(self.members) else []
+        fell_s = self.opponents[index - team].fell_s if index - team < len(self.opponents) else None
+        return [] if fell_s is None else [fell_s]
 
     def _remove(self, index: int) -> None:
         """Robot `index` lying beyond the touch line, out of everyone's way."""

@@ -125,16 +125,50 @@ def mate_starts(
 ) -> list[RobotPose]:
     """`count` seeded team-mate starts anywhere on the field facing anywhere, `margin_m` inside the
     lines, at least 0.5 m from the ball and `apart_m` from `first` and each other [m]."""
-    rng = np.random.default_rng([seed, 7])
-    half = (
-        np.array([field_description.dimensions.length_m, field_description.dimensions.width_m]) / 2 - margin_m
-    )
-    taken = [np.array([first.x_m, first.y_m])]
+    half = _inside_half_m(field_description, margin_m)
+    return _free_starts(np.random.default_rng([seed, 7]), -half, half, [first], ball_m, count, apart_m)
+
+
+def opponent_starts(
+    field_description: FieldDescription,
+    team: Sequence[RobotPose],
+    ball_m: np.ndarray,
+    count: int,
+    seed: int,
+    margin_m: float = 0.5,
+    apart_m: float = 1.0,
+) -> list[RobotPose]:
+    """`count` seeded starts of opponents in the half they defend (x ≥ 0: the goal the team attacks)
+    facing anywhere, `margin_m` inside the lines, at least 0.5 m from the ball and `apart_m` from the
+    `team` and each other [m]."""
+    half = _inside_half_m(field_description, margin_m)
+    low = np.array([0.0, -half[1]])
+    return _free_starts(np.random.default_rng([seed, 11]), low, half, team, ball_m, count, apart_m)
+
+
+def _inside_half_m(field_description: FieldDescription, margin_m: float) -> np.ndarray:
+    """Half the field's length and width less `margin_m` [m]."""
+    dimensions = field_description.dimensions
+    return np.array([dimensions.length_m, dimensions.width_m]) / 2 - margin_m
+
+
+def _free_starts(
+    rng: np.random.Generator,
+    low_m: np.ndarray,
+    high_m: np.ndarray,
+    taken: Sequence[RobotPose],
+    ball_m: np.ndarray,
+    count: int,
+    apart_m: float,
+) -> list[RobotPose]:
+    """`count` poses drawn uniformly in the box `low_m`..`high_m` (x, y) facing anywhere, at least 0.5 m
+    from the ball and `apart_m` from `taken` and each other [m]."""
+    kept = [np.array([pose.x_m, pose.y_m]) for pose in taken]
     starts: list[RobotPose] = []
     while len(starts) < count:
-        xy = rng.uniform(-half, half)
+        xy = rng.uniform(low_m, high_m)
         yaw = float(rng.uniform(-math.pi, math.pi))
-        if np.linalg.norm(xy - ball_m) >= 0.5 and all(np.linalg.norm(xy - t) >= apart_m for t in taken):
-            taken.append(xy)
+        if np.linalg.norm(xy - ball_m) >= 0.5 and all(np.linalg.norm(xy - t) >= apart_m for t in kept):
+            kept.append(xy)
             starts.append(RobotPose(float(xy[0]), float(xy[1]), yaw))
     return starts

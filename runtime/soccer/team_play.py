@@ -153,19 +153,21 @@ YIELD_DISTANCE_M = 1.2
 @dataclass(frozen=True)
 class Mate:
     """A team-mate as its messages put it: robot id, (x, y) in F now [m], role, its velocity in F
-    from its last two messages [m/s] (zero when unknown or silent), and whether it lies fallen (an
-    obstacle with no right of way)."""
+    from its last two messages [m/s] (zero when unknown or silent), and whether it lies fallen; or an
+    opponent where it stands (`opponent`). A fallen mate and an opponent are obstacles with no right
+    of way: the robot walks around them, or waits, but does not step away from them."""
 
     robot_id: int
     xy_m: np.ndarray
     role: Role
     velocity_m_s: np.ndarray = field(default_factory=lambda: np.zeros(2))
     fallen: bool = False
+    opponent: bool = False
 
     def has_way_over(self, robot_id: int, role: Role) -> bool:
         """Whether this mate has the right of way over robot `robot_id` playing `role`: none when it
-        lies fallen, else the attacker over the others, else the lower robot id."""
-        if self.fallen:
+        lies fallen or is an opponent, else the attacker over the others, else the lower robot id."""
+        if self.fallen or self.opponent:
             return False
         attacks, mine = self.role is Role.ATTACKER, role is Role.ATTACKER
         return (attacks and not mine) or (attacks == mine and self.robot_id < robot_id)

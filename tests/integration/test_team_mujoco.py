@@ -1,6 +1,6 @@
-"""Two robots of one team in one MuJoCo episode (`gaitlab episodes --robots 2`,
-runtime/sim/simulated_team_episode.py), briefly: 30 simulated seconds of the first seeded start. The
-ten-episode comparison with one robot is tests/bench/test_bench_team_episodes.py.
+"""Two robots of one team in one MuJoCo episode, with an opponent (`gaitlab episodes --robots 2
+--opponents 1`, runtime/sim/simulated_team_episode.py), briefly: 30 simulated seconds of the first
+seeded start. The ten-episode comparison with one robot is tests/bench/test_bench_team_episodes.py.
 
 Each robot renders its own cameras, localizes itself and decides alone; they hear each other only
 through team messages over loopback UDP, so that every message one robot reads is one the other sent.
@@ -34,7 +34,7 @@ def team_run(soccer_tables: Path, tmp_path_factory: pytest.TempPathFactory) -> d
     folder = tmp_path_factory.mktemp("team")
     record, figures = folder / "team.rrd", folder / "team.json"
     done = run_gaitlab(
-        "episodes", "--tables", str(soccer_tables), "--robots", "2", "--count", "1",
+        "episodes", "--tables", str(soccer_tables), "--robots", "2", "--opponents", "1", "--count", "1",
         "--time-limit", str(TIME_LIMIT_S), "--record", str(record), "--json", str(figures),
     )  # fmt: skip
     print("\n" + done.stdout)
@@ -61,6 +61,12 @@ def test_two_robots_share_the_ball_and_split_the_roles(team_run: dict[str, Any])
     assert sorted(latest.values()) == ["attacker", "defender"], team["role_changes"]
     assert team["falls"] == []
     assert "team: kicks" in team_run["done"].stdout
+    (opponent,) = team["opponents"]
+    assert opponent["decisions"] > 5 and opponent["fell_s"] is None
+    # it defends the goal at +x: it ends nearer that goal than it started
+    goal = np.array([4.5, 0.0])
+    start, end = (np.array(opponent[key][:2]) for key in ("start_xy_yaw", "final_xy_yaw"))
+    assert np.linalg.norm(end - goal) < np.linalg.norm(start - goal) - 1.0, opponent
 
 
 def test_the_recording_shows_both_robots_their_roles_and_messages(team_run: dict[str, Any]) -> None:
@@ -80,6 +86,9 @@ def test_the_recording_shows_both_robots_their_roles_and_messages(team_run: dict
         "/strategy/team/roles",
         "/strategy/team/messages",
         "/plots/role/robot1",
+        "/field/opponent0/truth",
+        "/field/opponent0/trail",
+        "/strategy/opponent0",
     ):
         assert f" - {entity}\n" in printed + "\n" or f" - {entity} " in printed, entity
 
@@ -89,6 +98,7 @@ def test_the_recording_shows_both_robots_their_roles_and_messages(team_run: dict
     [
         (("--robots", "0"), "--robots must be 1 to"),
         (("--robots", "2", "--role", "defender"), "--role and --pose-error are for one robot"),
+        (("--opponents", "3"), "--opponents must be 0 to"),
     ],
 )
 def test_bad_team_arguments_exit_2(soccer_tables: Path, arguments: tuple[str, ...], message: str) -> None:

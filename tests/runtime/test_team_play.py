@@ -11,6 +11,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from runtime.sim.team_episode import opponent_starts
 from runtime.soccer.decision import Decision, State
 from runtime.soccer.field import RobotPose, load_field
 from runtime.soccer.geometry import compose
@@ -202,6 +203,37 @@ def test_who_gives_way_to_whom() -> None:
         give_way(walk, pose, 0, Role.ATTACKER, WALKS, [Mate(1, np.array([0.5, 0.0]), Role.ATTACKER)]).table
         is None
     )
+
+
+def test_an_opponent_or_a_fallen_mate_is_walked_around_never_yielded_to() -> None:
+    """In front of a defender, an opponent (or a mate lying fallen) blocks the walk like a mate would,
+    but the defender, which steps away from an attacking mate, does not step away from them: it walks
+    around (a shorter step as near as the clearance lets it) or waits; one standing in place stays."""
+    pose = RobotPose(0.0, 0.0, 0.0)
+    walk = Decision("walk_forward", State.APPROACH, "approach", 0.1, 0.4)
+    still = Decision(None, State.DEFEND, "in place", 0.0, 0.3)
+    for obstacle in (
+        Mate(5, np.array([0.9, 0.1]), Role.NONE, opponent=True),
+        Mate(0, np.array([0.9, 0.1]), Role.ATTACKER, fallen=True),
+    ):
+        around = give_way(walk, pose, 1, Role.DEFENDER, WALKS, [obstacle])
+        assert around.table == "step_forward" and around.reason.startswith("around"), around
+        assert give_way(still, pose, 1, Role.DEFENDER, WALKS, [obstacle]) is still
+
+
+def test_opponents_start_in_the_half_they_defend_clear_of_the_team_and_the_ball() -> None:
+    field_description = load_field("robocup_2012_adult")
+    team = [RobotPose(1.0, 0.0, 0.0), RobotPose(2.0, 1.0, 0.0)]
+    ball = np.array([1.5, 0.5])
+    starts = opponent_starts(field_description, team, ball, 12, seed=3)
+    half = np.array([field_description.dimensions.length_m, field_description.dimensions.width_m]) / 2
+    xy = np.array([[pose.x_m, pose.y_m] for pose in starts])
+    assert np.all(xy[:, 0] >= 0.0) and np.all(np.abs(xy) <= half - 0.5)
+    assert np.all(np.linalg.norm(xy - ball, axis=1) >= 0.5)
+    others = np.array([[pose.x_m, pose.y_m] for pose in team])
+    gaps = np.linalg.norm(np.concatenate([xy, others])[:, None] - xy[None], axis=2)
+    assert np.all(gaps[np.triu_indices(len(xy), 1)] >= 1.0) and np.all(gaps[len(xy) :] >= 1.0)
+    assert opponent_starts(field_description, team, ball, 12, seed=3) == starts  # seeded
 
 
 def test_a_team_link_hears_where_its_mate_is_and_how_fast_it_walks() -> None:

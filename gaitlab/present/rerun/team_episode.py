@@ -13,10 +13,13 @@ detections, particles, decisions, estimate errors, under `field/robot`, `camera`
     strategy/team/messages     every team message sent (sender, sequence, pose, ball, role)
     strategy/team/contacts     contacts between robots and falls (with their cause, and whether the robot got up)
     plots/role/robot{i}        1 while robot i attacks, 2 while it defends
+    field/opponent{j}/truth, /trail   opponent j (`--opponents`): its true pose every 0.1 s, its whole path (red)
+    strategy/opponent{j}       opponent j's decisions
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -29,10 +32,13 @@ if TYPE_CHECKING:
     import rerun as rr
 
     from runtime.sim.simulated_team_episode import SimulatedTeamEpisode, TeamEpisodeResult, TeamMember
+    from runtime.sim.team_opponent import Opponent
 
 MATE_RGB = ((40, 230, 90), (80, 160, 255), (230, 90, 230), (240, 240, 80))
 """True-pose colour of robot 0, 1, 2, 3 (robot 0 as in the one-robot recording)."""
 MESSAGE_RGB = (255, 255, 255)
+OPPONENT_RGB = (240, 60, 40)
+"""True-pose colour of the opponents."""
 
 
 def record_team_episode(team: SimulatedTeamEpisode, result: TeamEpisodeResult, out: Path) -> Path:
@@ -56,6 +62,8 @@ def _log_team(rec: rr.RecordingStream, team: SimulatedTeamEpisode, result: TeamE
             rr.SeriesLines(names=[f"robot {index} role (1 attacker, 2 defender)"]),
             static=True,
         )
+    for index, opponent in enumerate(team.opponents):
+        _log_opponent(rec, index, opponent)
     for time_s, index, role in result.role_changes:
         rec.set_time(TIMELINE, duration=time_s)
         rec.log("strategy/team/roles", rr.TextLog(f"robot {index}: {role.name.lower()}"))
@@ -78,32 +86,61 @@ def _log_team(rec: rr.RecordingStream, team: SimulatedTeamEpisode, result: TeamE
         )
 
 
+def _log_path(
+    rec: rr.RecordingStream,
+    entity: str,
+    colour: tuple[int, int, int],
+    label: str,
+    rows: Sequence[tuple[float, ...]],
+) -> None:
+    """A robot's true pose (rows of time [s], x [m], y [m], yaw [rad], ...) under `entity`/truth, and its
+    whole path under `entity`/trail."""
+    import rerun as rr
+
+    if not rows:
+        return
+    path = np.array(rows)
+    time = rr.TimeColumn(TIMELINE, duration=path[:, 0])
+    position, yaw = path[:, 1:3], path[:, 3]
+    rec.log(
+        f"{entity}/truth",
+        rr.Arrows2D.from_fields(radii=0.03, colors=colour, labels=[label], draw_order=30),
+        static=True,
+    )
+    rec.send_columns(
+        f"{entity}/truth",
+        [time],
+        rr.Arrows2D.columns(origins=position, vectors=ARROW_M * np.column_stack([np.cos(yaw), np.sin(yaw)])),
+    )
+    rec.log(  # its whole path (the blueprint shows robot 0's trail up to the cursor only)
+        f"{entity}/trail",
+        rr.LineStrips2D([position], radii=0.015, colors=colour, draw_order=10),
+        static=True,
+    )
+
+
+def _log_opponent(rec: rr.RecordingStream, index: int, opponent: Opponent) -> None:
+    """Opponent `index`'s true pose, trail and decisions."""
+    import rerun as rr
+
+    _log_path(rec, f"field/opponent{index}", OPPONENT_RGB, f"opponent {index}", opponent.path)
+    for time_s, decision in opponent.decisions:
+        rec.set_time(TIMELINE, duration=time_s)
+        rec.log(
+            f"strategy/opponent{index}",
+            rr.TextLog(f"opponent {index}: {decision.table or 'stand'} ({decision.reason})"),
+        )
+    if opponent.fell_s is not None:
+        rec.set_time(TIMELINE, duration=opponent.fell_s)
+        rec.log("strategy/team/contacts", rr.TextLog(f"opponent {index} fell", level="ERROR"))
+
+
 def _log_mate(rec: rr.RecordingStream, index: int, member: TeamMember) -> None:
     """Robot `index`'s true pose, trail, estimates and decisions."""
     import rerun as rr
 
-    entity, colour = _entity(index), MATE_RGB[index % len(MATE_RGB)]
-    if member.path:
-        path = np.array(member.path)
-        time = rr.TimeColumn(TIMELINE, duration=path[:, 0])
-        position, yaw = path[:, 1:3], path[:, 3]
-        rec.log(
-            f"{entity}/truth",
-            rr.Arrows2D.from_fields(radii=0.03, colors=colour, labels=[f"robot {index}"], draw_order=30),
-            static=True,
-        )
-        rec.send_columns(
-            f"{entity}/truth",
-            [time],
-            rr.Arrows2D.columns(
-                origins=position, vectors=ARROW_M * np.column_stack([np.cos(yaw), np.sin(yaw)])
-            ),
-        )
-        rec.log(  # its whole path (the blueprint shows robot 0's trail up to the cursor only)
-            f"{entity}/trail",
-            rr.LineStrips2D([position], radii=0.015, colors=colour, draw_order=10),
-            static=True,
-        )
+    entity = _entity(index)
+    _log_path(rec, entity, MATE_RGB[index % len(MATE_RGB)], f"robot {index}", member.path)
     log_events(rec, member, f"strategy/robot{index}")
     for step in member.steps:
         rec.set_time(TIMELINE, duration=step.time_s)
