@@ -229,7 +229,7 @@ def _shortest_way_by_graph(start: np.ndarray, end: np.ndarray, centre: np.ndarra
     return float(best[1])
 
 
-def test_theway_around_the_ball_is_the_shortestway_around_the_disc() -> None:
+def test_the_way_around_the_ball_is_the_shortest_way_around_the_disc() -> None:
     """`way_around` (tangent, arc, tangent) against a visibility-graph shortest path, for random ends
     outside the disc on both sides, and straight when the segment misses it."""
     from runtime.soccer.geometry import way_around
