@@ -28,6 +28,8 @@ if TYPE_CHECKING:
 
 MAX_TEAM = 4
 """Most robots `--robots` takes (an adult-size team; measured with 2)."""
+MAX_OPPONENTS = 2
+"""Most robots `--opponents` takes (measured with 1)."""
 DETECTION_RANGES_M = ((0.0, 1.0), (1.0, 2.0), (2.0, 4.0), (4.0, math.inf))
 """Ranges of the ball-detection summary [m]."""
 
@@ -77,7 +79,7 @@ def register(commands: Subcommands) -> None:
     episodes.add_argument(
         "--push",
         action="store_true",
-        help="push the robot over at random; it gets up with the get-up tables in --tables and plays on "
+        help="push the robot (every robot of a team) over at random; it gets up with the get-up tables in --tables and plays on "
         "(docs/getup.md)",
     )
     episodes.add_argument(
@@ -87,6 +89,15 @@ def register(commands: Subcommands) -> None:
         metavar="N",
         help=f"robots of one team in one scene, 1 to {MAX_TEAM}: robot 0 starts where it would alone, the "
         "others at random; roles by time to the ball, team messages over loopback UDP (default: 1)",
+    )
+    episodes.add_argument(
+        "--opponents",
+        type=int,
+        default=0,
+        metavar="N",
+        help=f"robots of the other side in the scene, 0 to {MAX_OPPONENTS}: moving obstacles that block the "
+        "way to the goal the team attacks (never kick), colliding physically; the team keeps clear of "
+        "them (default: 0)",
     )
     episodes.set_defaults(run=run)
 
@@ -110,6 +121,7 @@ def run(args: argparse.Namespace) -> int:
         frame_rate_hz=args.frame_rate,
         push=args.push,
         robots=args.robots,
+        opponents=args.opponents,
     )
 
 
@@ -129,6 +141,7 @@ def run_episodes(
     frame_rate_hz: float = 0.0,
     push: bool = False,
     robots: int = 1,
+    opponents: int = 0,
 ) -> int:
     """Run the episodes, print each as it ends and the score; write `json_out`. Exit 1 on a fall or an
     own goal."""
@@ -140,12 +153,12 @@ def run_episodes(
         raise UsageError(f"--time-limit must be positive, found {time_limit_s}")
     if not 1 <= robots <= MAX_TEAM:
         raise UsageError(f"--robots must be 1 to {MAX_TEAM}, found {robots}")
-    if robots > 1 and (role != "attacker" or pose_error is not None):
+    if not 0 <= opponents <= MAX_OPPONENTS:
+        raise UsageError(f"--opponents must be 0 to {MAX_OPPONENTS}, found {opponents}")
+    if (robots > 1 or opponents) and (role != "attacker" or pose_error is not None):
         raise UsageError(
             "--role and --pose-error are for one robot: a team's robots take their roles themselves"
         )
-    if robots > 1 and push:
-        raise UsageError("--push is for one robot: a team episode has no get-up yet")
     tables = find_tables(tables_folder)
     validate_tables(tables, robot_name)
     getup_tables: dict[str, Path] = {}
@@ -167,8 +180,10 @@ def run_episodes(
         push,
         getup_tables,
         robots,
+        opponents,
     )
-    players = f"team-of-{robots}" if robots > 1 else role
+    players = f"team-of-{robots}" if robots > 1 or opponents else role
+    players += f" against {opponents} opponent(s)" if opponents else ""
     print(
         f"{count} {players} episode(s) in MuJoCo, up to {time_limit_s:.0f} s each, {jobs} worker(s); tables from {tables_folder}/",
         flush=True,
@@ -191,8 +206,9 @@ def run_episodes(
 
 
 def _fell(summary: EpisodeSummary) -> bool:
-    """Whether the robot (or a robot of the team) fell."""
-    return summary.outcome == "fell" or (summary.team is not None and bool(summary.team.falls))
+    """Whether the robot fell and stayed down, or a robot of the team stayed down or fell without a
+    push before it (`TeamSummary.failed`)."""
+    return summary.outcome == "fell" or (summary.team is not None and summary.team.failed)
 
 
 def _print_score(
@@ -259,7 +275,8 @@ def _print_team(summaries: list[EpisodeSummary]) -> None:
     if not teams:
         return
     falls = [fall for team in teams for fall in team.falls]
-    after_contact = sum(contact_s is not None for _, _, contact_s in falls)
+    causes = sorted({fall.cause for fall in falls})
+    by_cause = ", ".join(f"{cause}: {sum(f.cause == cause for f in falls)}" for cause in causes)
     goals = sorted(s.time_s for s in summaries if s.outcome == "goal")
     median = (
         f"{goals[len(goals) // 2] if len(goals) % 2 else sum(goals[len(goals) // 2 - 1 : len(goals) // 2 + 1]) / 2:.0f} s"
@@ -268,6 +285,6 @@ def _print_team(summaries: list[EpisodeSummary]) -> None:
     )
     print(
         f"  team: median time to goal {median}; {sum(len(t.role_changes) for t in teams)} role changes, "
-        f"{sum(len(t.contacts) for t in teams)} contacts between robots, {len(falls)} falls "
-        f"({after_contact} within the contact window)"
+        f"{sum(len(t.contacts) for t in teams)} contacts between robots, {len(falls)} falls"
+        + (f" ({by_cause}; {sum(f.stood_up for f in falls)} got up)" if falls else "")
     )
