@@ -20,7 +20,25 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-COMPILER_FLAGS = ("-O1", "-fPIC", "-shared")
+
+def _vector_flags() -> tuple[str, ...]:
+    """`-mavx2` where the processor has AVX2 (Linux' /proc/cpuinfo says so), else nothing.
+
+    The compiler packs independent operations of the straight-line generated code into 4-wide
+    instructions (a third off the analysis' pass). Element-wise IEEE operations round exactly as
+    the scalar ones, and `-ffp-contract=off` keeps multiplications and additions from fusing, so the
+    results stay bit for bit the same."""
+    try:
+        with open("/proc/cpuinfo", encoding="ascii", errors="replace") as info:
+            flags = next((line.split() for line in info if line.startswith("flags")), [])
+    except OSError:
+        return ()
+    return ("-mavx2",) if "avx2" in flags else ()
+
+
+COMPILER_FLAGS = ("-O3", "-ffp-contract=off", *_vector_flags(), "-fPIC", "-shared")
+"""Part of the cache key: a library built with other flags (or for a processor without AVX2) is not
+loaded."""
 _warned = False
 
 
