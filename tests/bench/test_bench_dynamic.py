@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import os
 import time
 from pathlib import Path
 
@@ -12,6 +13,10 @@ from gaitlab.export import build_table
 from gaitlab.phases.load import load_gait
 from tests.bench.test_bench_export import TEN_SECONDS
 from tests.bench.timing import median_s
+
+BAR_S = 0.100
+"""The issue's bar: phase file to checked table of the 10 s dynamic walk, warm [s] (CPU time of this
+process, which other processes on a shared machine inflate less than wall time; reported, not asserted)."""
 
 TEN_SECONDS_DYNAMIC = """robot: tulip
 stability: dynamic
@@ -53,14 +58,19 @@ def test_dynamic_walk_to_a_checked_table(tmp_path: Path) -> None:
         median_s(lambda: _pipeline(static), 7, cpu),
         median_s(lambda: _pipeline(dynamic), 7, cpu),
     )
+    met = "met" if dynamic_cpu_s <= BAR_S else "NOT met"
     print(
-        f"\n10 s walks, 1 kHz tables (first run with compilation or cache load: {first * 1000:.0f} ms)\n"
+        f"\n10 s walks, 1 kHz tables (first run with compilation or cache load: {first * 1000:.0f} ms; "
+        f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)\n"
         f"  static  (eq. 2):  load + IK + checks + table          {static_s * 1000:8.1f} ms"
         f"   (CPU time {static_cpu_s * 1000:.1f} ms)\n"
         f"  dynamic ({gait.duration_s:.2f} s): load + plan + correction + checks + table {dynamic_s * 1000:8.1f} ms"
-        f"   (CPU time {dynamic_cpu_s * 1000:.1f} ms; target 100 ms)\n"
+        f"   (CPU time {dynamic_cpu_s * 1000:.1f} ms)\n"
         f"    of which load + pendulum plan                   {load_s * 1000:8.1f} ms\n"
         f"    of which correction rounds ({analysis.dynamics.correction_rounds}) + analysis     {analyse_s * 1000:8.1f} ms\n"
         f"  ratio dynamic / static                            {dynamic_s / static_s:8.2f} x"
-        f"   (CPU time {dynamic_cpu_s / static_cpu_s:.2f} x)"
+        f"   (CPU time {dynamic_cpu_s / static_cpu_s:.2f} x)\n"
+        f"  bar: the dynamic walk in at most {BAR_S * 1000:.0f} ms of CPU time, warm: {met} "
+        f"({dynamic_cpu_s * 1000:.1f} ms, {dynamic_cpu_s / BAR_S:.2f} x the bar; the static pipeline of this "
+        f"run takes {static_cpu_s / BAR_S:.2f} x it)"
     )
