@@ -9,7 +9,8 @@ e = ZMP(full dynamics) − ZMP(model) of the joint motion, averaged over each gr
 error e depends on the CoM changes a round makes (the first correction moves it by ~25 mm on the
 fast walk), but the rounds contract by a near-constant ratio, so the update is over-relaxed by the
 measured ratio: two or three rounds settle e to `CORRECTION_TOLERANCE_M` (at most
-`MAX_CORRECTION_ROUNDS`). The rounds run at `CORRECTION_RATE_HZ`; the checks judge the last
+`MAX_CORRECTION_ROUNDS`; the round that would only confirm it is left out when `CONTRACTION_BOUND`
+vouches for it). The rounds run at `CORRECTION_RATE_HZ`; the checks judge the last
 round's plan at the table's rate.
 
 Joint torques (for the torque check and the table's feed-forward): `gaitlab.contact`, the inverse
@@ -41,6 +42,12 @@ interval; the CLIK's gain of 200/s is deadbeat at that step), only the final mot
 rate: the error estimate is an interval mean, and the rounds cost a fifth of a 1 kHz run each."""
 MAX_RATIO = 0.5
 """Bound on the estimated contraction ratio |ρ| of the rounds (β = 1 / (1 − ρ) ∈ [0.67, 2])."""
+CONTRACTION_BOUND = 0.5
+"""Once a round has been over-relaxed with the secant's ρ, the change of the estimate shrinks by at
+least this factor per round (at most 0.3 on every shipped dynamic gait, `tests/bench`): a round whose
+change is below `CORRECTION_TOLERANCE_M` / `CONTRACTION_BOUND` replans once more and stops without
+running the round that would measure the next change, this bound standing in for it. The plan is the
+one the measuring round would have confirmed (one round of CLIK and ZMP fewer, same tables)."""
 
 
 @dataclass(frozen=True)
@@ -53,7 +60,10 @@ class DynamicAnalysis:
     velocity_com_in_world_m_s: np.ndarray
     correction_rounds: int
     correction_change_m: float
-    """How much the last round changed the model-error estimate [m]."""
+    """How much the last round changed the model-error estimate [m]: measured, or, when the rounds
+    stopped on `CONTRACTION_BOUND` (`correction_change_is_bound`), that bound times the last measured
+    change."""
+    correction_change_is_bound: bool = False
 
 
 def _per_interval(time_s: np.ndarray, values: np.ndarray, knots_s: np.ndarray) -> np.ndarray:
@@ -92,6 +102,14 @@ def _model_error(
     return _per_interval(time, world - motion.model_zmp_xy_m(time), motion.grid.time_s)
 
 
+def correction_step(analyser: Analyser, gait: Gait, motion: PlannedMotion, rate_hz: float) -> np.ndarray:
+    """(N + 1, 2) F(e) − e of `motion`, planned with the correction e: the model error of its joint
+    motion at `CORRECTION_RATE_HZ` (or `rate_hz` if lower) less e, per knot [m]."""
+    trajectory = motion.sample(gait, min(rate_hz, CORRECTION_RATE_HZ))
+    qdd, ik = _joint_motion(analyser, gait, trajectory)
+    return _model_error(analyser, motion, trajectory, ik, qdd) - motion.correction_xy_m
+
+
 def analyse_dynamic(analyser: Analyser, gait: Gait, rate_hz: float) -> GaitAnalysis:
     """Correct the gait's planned motion for the full dynamics and analyse the result (module docstring)."""
     if not isinstance(gait.motion, PlannedMotion) or gait.dynamic is None:
@@ -101,10 +119,9 @@ def analyse_dynamic(analyser: Analyser, gait: Gait, rate_hz: float) -> GaitAnaly
     correction = motion.correction_xy_m
     previous: np.ndarray | None = None
     rounds = 0
+    bound = False
     while True:
-        trajectory = motion.sample(gait, min(rate_hz, CORRECTION_RATE_HZ))
-        qdd, ik = _joint_motion(analyser, gait, trajectory)
-        step = _model_error(analyser, motion, trajectory, ik, qdd) - correction
+        step = correction_step(analyser, gait, motion, rate_hz)
         change = float(np.abs(step).max())
         if rounds == MAX_CORRECTION_ROUNDS or change < CORRECTION_TOLERANCE_M:
             break
@@ -114,8 +131,11 @@ def analyse_dynamic(analyser: Analyser, gait: Gait, rate_hz: float) -> GaitAnaly
         ratio = 0.0 if previous is None else float(np.vdot(step, previous) / np.vdot(previous, previous))
         correction = correction + step / (1.0 - float(np.clip(ratio, -MAX_RATIO, MAX_RATIO)))
         motion = motion.replanned(correction)
-        previous = step
         rounds += 1
+        if previous is not None and change * CONTRACTION_BOUND < CORRECTION_TOLERANCE_M:
+            change, bound = change * CONTRACTION_BOUND, True  # the next round's change, bounded
+            break
+        previous = step
     gait = replace(gait, motion=motion)
     trajectory = motion.sample(gait, rate_hz)
     qdd, ik = _joint_motion(analyser, gait, trajectory)
@@ -131,5 +151,6 @@ def analyse_dynamic(analyser: Analyser, gait: Gait, rate_hz: float) -> GaitAnaly
             velocity_com_in_world_m_s=np.gradient(com, 1.0 / rate_hz, axis=0),
             correction_rounds=rounds,
             correction_change_m=change,
+            correction_change_is_bound=bound,
         ),
     )

@@ -7,13 +7,18 @@ import os
 import time
 from pathlib import Path
 
+import numpy as np
+
 from gaitlab.analysis import analyser_for
 from gaitlab.checks.registry import run_checks
+from gaitlab.dynamic.analysis import CONTRACTION_BOUND, CORRECTION_TOLERANCE_M, correction_step
+from gaitlab.dynamic.plan import PlannedMotion
 from gaitlab.export import build_table
 from gaitlab.phases.load import load_gait
 from tests.bench.test_bench_export import TEN_SECONDS
 from tests.bench.timing import median_s
 
+GAITS = Path(__file__).resolve().parents[2] / "gaits"
 BAR_S = 0.100
 """The issue's bar: phase file to checked table of the 10 s dynamic walk, warm [s] (CPU time of this
 process, which other processes on a shared machine inflate less than wall time; reported, not asserted)."""
@@ -73,4 +78,35 @@ def test_dynamic_walk_to_a_checked_table(tmp_path: Path) -> None:
         f"  bar: the dynamic walk in at most {BAR_S * 1000:.0f} ms of CPU time, warm: {met} "
         f"({dynamic_cpu_s * 1000:.1f} ms, {dynamic_cpu_s / BAR_S:.2f} x the bar; the static pipeline of this "
         f"run takes {static_cpu_s / BAR_S:.2f} x it)"
+    )
+
+
+def test_the_correction_round_left_out_would_have_confirmed_every_shipped_plan() -> None:
+    """Every shipped dynamic gait: the change the round left out (`CONTRACTION_BOUND`) would have
+    measured on the final plan, against the tolerance and the bound reported in its place."""
+    print(
+        f"\nthe correction round left out, run on the final plan (tolerance {CORRECTION_TOLERANCE_M * 1e3} mm)"
+    )
+    contractions = []
+    for path in sorted(GAITS.glob("*/**/*_dynamic.yaml")):
+        gait = load_gait(path)
+        analysis = analyser_for(gait).analyse(gait)
+        dynamics, motion = analysis.dynamics, analysis.gait.motion
+        assert dynamics is not None and isinstance(motion, PlannedMotion)
+        measured = float(np.abs(correction_step(analyser_for(gait), analysis.gait, motion, 1000.0)).max())
+        line = f"  {path.relative_to(GAITS)!s:48s} rounds {dynamics.correction_rounds}  "
+        if dynamics.correction_change_is_bound:
+            contraction = measured / (dynamics.correction_change_m / CONTRACTION_BOUND)
+            contractions.append(contraction)
+            line += (
+                f"left out: bound {dynamics.correction_change_m * 1e3:.3f} mm, measured {measured * 1e3:.3f} mm "
+                f"(contraction {contraction:.2f}, bound {CONTRACTION_BOUND})"
+            )
+        else:
+            line += f"none left out: measured {measured * 1e3:.3f} mm"
+        print(line)
+        assert measured < CORRECTION_TOLERANCE_M
+        assert measured <= dynamics.correction_change_m
+    print(
+        f"  {len(contractions)} gaits stopped on the bound; largest contraction {max(contractions, default=0):.2f}"
     )

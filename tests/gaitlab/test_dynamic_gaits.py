@@ -24,6 +24,7 @@ from gaitlab.analysis import GaitAnalysis, analyser_for
 from gaitlab.checks.registry import run_checks
 from gaitlab.cli import main
 from gaitlab.contact import joint_torque, split_wrench
+from gaitlab.dynamic.analysis import CORRECTION_TOLERANCE_M, correction_step
 from gaitlab.dynamic.height import com_height
 from gaitlab.dynamic.plan import PlannedMotion, swing_polynomial, swing_runs
 from gaitlab.model.support_polygon import signed_distance
@@ -275,3 +276,17 @@ def test_lower_rates_are_every_kth_sample_of_the_table_rate_exactly(walk: GaitAn
                 np.testing.assert_array_equal(ours, theirs, err_msg=f"{rate_hz} Hz {item.name}")
             else:
                 assert ours == theirs, (rate_hz, item.name)
+
+
+def test_the_correction_round_left_out_would_have_confirmed_the_plan() -> None:
+    """The rounds stop on `CONTRACTION_BOUND` without measuring the last change (as on the shipped
+    step forward): measure it, the round left out run on the final plan, and hold it to the tolerance
+    and to the bound reported in its place."""
+    gait = load_gait(Path(__file__).resolve().parents[2] / "gaits/tulip/primitives/step_forward_dynamic.yaml")
+    analysis = analyser_for(gait).analyse(gait)
+    dynamics, motion = analysis.dynamics, analysis.gait.motion
+    assert dynamics is not None and dynamics.correction_change_is_bound
+    assert isinstance(motion, PlannedMotion)
+    measured = float(np.abs(correction_step(analyser_for(gait), analysis.gait, motion, 1000.0)).max())
+    assert measured < CORRECTION_TOLERANCE_M
+    assert measured <= dynamics.correction_change_m
