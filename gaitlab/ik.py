@@ -204,13 +204,9 @@ class Clik:
         orientation_error = np.empty(n)
         solve_residual = np.empty(n)
         changes = np.flatnonzero(np.diff(trajectory.stance_is_left.astype(np.int8))) + 1
-        state = np.concatenate([q_leg, q_other, [position_gain_per_s, orientation_gain_per_s, dt]])
-        task = np.zeros((CHUNK_SAMPLES, 12))
-        task_rate = np.zeros((CHUNK_SAMPLES, 12))
-        buffers = {
-            is_left: _Bound(function, [state, task, task_rate])
-            for is_left, function in self.chunk_functions.items()
-        }
+        buffers = self._buffers
+        state, task, task_rate = next(iter(buffers.values())).inputs
+        state[:] = np.concatenate([q_leg, q_other, [position_gain_per_s, orientation_gain_per_s, dt]])
         for start, stop in zip(np.r_[0, changes], np.r_[changes, n], strict=True):
             bound = buffers[bool(trajectory.stance_is_left[start])]
             for first in range(start, stop, CHUNK_SAMPLES):
@@ -240,6 +236,17 @@ class Clik:
         q_all = self.legs.join(q_rows, np.broadcast_to(q_other, (n, len(q_other))))
         rate_all = self.legs.join(rate_rows, np.zeros((n, len(q_other))))
         return IkSolution(q_all, rate_all, position_error, orientation_error, solve_residual, lost_at)
+
+    @cached_property
+    def _buffers(self) -> dict[bool, _Bound]:
+        """The chunk functions bound to one set of input arrays (state, task, task rate), which `solve`
+        fills anew each time (binding costs about as much as a chunk's evaluation)."""
+        state = np.zeros(self.chunk_functions[True].size1_in(0))
+        task, task_rate = np.zeros((CHUNK_SAMPLES, 12)), np.zeros((CHUNK_SAMPLES, 12))
+        return {
+            is_left: _Bound(function, [state, task, task_rate])
+            for is_left, function in self.chunk_functions.items()
+        }
 
     @cached_property
     def jacobian_batches(self) -> dict[bool, CompiledBatch]:

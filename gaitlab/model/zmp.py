@@ -317,13 +317,13 @@ class ZmpModel:
             q_robot_rad, qd_robot_rad_s, qdd_robot_rad_s2, stance_is_left
         )
         n = q_leg.shape[0]
-        zmp, force, moment = np.zeros((n, 2)), np.zeros((n, 3)), np.zeros((n, 3))
-        for side, rows in zip(SIDES, (left, ~left), strict=True):
-            if not rows.any():
-                continue
-            zmp[rows], force[rows], moment[rows] = self.batch(side)(
-                q_leg[rows], qd_leg[rows], qdd_leg[rows], q_other[rows]
-            )
+        zmp, force, moment = np.empty((n, 2)), np.empty((n, 3)), np.empty((n, 3))
+        for side, on_side in zip(SIDES, (left, ~left), strict=True):
+            rows = np.flatnonzero(on_side)
+            if len(rows):
+                self.batch(side).into(
+                    (zmp, force, moment), rows, q_leg[rows], qd_leg[rows], qdd_leg[rows], q_other[rows]
+                )
         return zmp_samples(zmp, force, moment, left)
 
     def leg_motion(
