@@ -13,6 +13,8 @@ angles carry over and the task is read in the new stance frame.
 
 from __future__ import annotations
 
+import ctypes
+from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Any
@@ -20,8 +22,9 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from gaitlab.model.compiled import CompiledBatch, compiled
+from gaitlab.model.compiled import CompiledBatch, c_function, c_name, compiled
 from gaitlab.model.kinematics import LegKinematics, evaluate_batch, leg_kinematics
+from gaitlab.model.lanes import accumulate_source
 from gaitlab.model.rotations import angular_velocity_of_rpy_rates, rpy_to_matrix, skew
 from gaitlab.phases.trajectory import Trajectory
 from runtime.robot.model import Robot
@@ -204,10 +207,81 @@ class Clik:
         orientation_error = np.empty(n)
         solve_residual = np.empty(n)
         changes = np.flatnonzero(np.diff(trajectory.stance_is_left.astype(np.int8))) + 1
+        state = np.concatenate([q_leg, q_other, [position_gain_per_s, orientation_gain_per_s, dt]])
+        outputs = (q_rows, rate_rows, position_error, orientation_error, solve_residual)
+        runs = zip(np.r_[0, changes], np.r_[changes, n], strict=True)
+        if self.run_functions is not None:
+            self._integrate_runs(self.run_functions, trajectory, state, runs, outputs)
+        else:
+            self._integrate_chunks(trajectory, state, runs, outputs)
+        lost = (
+            ~np.all(np.isfinite(q_rows), axis=1)
+            | ~(position_error <= LOST_TASK_M)
+            | ~(solve_residual <= SOLVE_RESIDUAL_LIMIT)
+        )
+        lost_at = int(np.argmax(lost)) if lost.any() else None
+        if lost_at is not None:
+            keep = max(lost_at - 1, 0)
+            q_rows[lost_at:] = q_rows[keep]
+            rate_rows[lost_at:] = 0.0
+        q_all = self.legs.join(q_rows, np.broadcast_to(q_other, (n, len(q_other))))
+        rate_all = self.legs.join(rate_rows, np.zeros((n, len(q_other))))
+        return IkSolution(q_all, rate_all, position_error, orientation_error, solve_residual, lost_at)
+
+    @cached_property
+    def run_functions(self) -> dict[bool, Any] | None:
+        """`step_function` per stance (keyed by stance_is_left) compiled as one loop over a run of
+        samples on that stance (`gaitlab.model.lanes.accumulate_source`); None without a C compiler,
+        and `solve` runs `chunk_functions` instead."""
+        functions = {}
+        for is_left, side in SIDES_BY_FLAG:
+            step = self.step_function(side)
+            name = c_name(step, "run_")
+            functions[is_left] = c_function(name, accumulate_source(step, name), 3)
+        return None if any(f is None for f in functions.values()) else functions
+
+    def _integrate_runs(
+        self,
+        functions: dict[bool, Any],
+        trajectory: Trajectory,
+        state: np.ndarray,
+        runs: Iterable[tuple[int, int]],
+        outputs: tuple[np.ndarray, ...],
+    ) -> None:
+        """`solve`'s integration through `run_functions`: one call per run on one stance foot, writing
+        straight into `outputs` (q, q̇, |e_p|, |e_o|, residual; C-contiguous)."""
+        q_rows, rate_rows, *errors = outputs
+        task = np.ascontiguousarray(trajectory.task, dtype=float)
+        task_rate = np.ascontiguousarray(trajectory.task_rate, dtype=float)
+        next_state = np.empty((len(task), len(state)))
+        pointer = ctypes.c_void_p
+        for start, stop in runs:
+            functions[bool(trajectory.stance_is_left[start])](
+                state.ctypes.data,
+                (pointer * 3)(None, _row(task, start), _row(task_rate, start)),
+                (pointer * 5)(
+                    _row(next_state, start), _row(rate_rows, start), *(_row(e, start) for e in errors)
+                ),
+                stop - start,
+            )
+            q_rows[start] = state[:12]
+            q_rows[start + 1 : stop] = next_state[start : stop - 1, :12]
+            state[:12] = next_state[stop - 1, :12]
+
+    def _integrate_chunks(
+        self,
+        trajectory: Trajectory,
+        state_start: np.ndarray,
+        runs: Iterable[tuple[int, int]],
+        outputs: tuple[np.ndarray, ...],
+    ) -> None:
+        """`solve`'s integration through `chunk_functions`, `CHUNK_SAMPLES` at a time (the last chunk of
+        a run padded), into `outputs` (q, q̇, |e_p|, |e_o|, residual)."""
+        q_rows, rate_rows, position_error, orientation_error, solve_residual = outputs
         buffers = self._buffers
         state, task, task_rate = next(iter(buffers.values())).inputs
-        state[:] = np.concatenate([q_leg, q_other, [position_gain_per_s, orientation_gain_per_s, dt]])
-        for start, stop in zip(np.r_[0, changes], np.r_[changes, n], strict=True):
+        state[:] = state_start
+        for start, stop in runs:
             bound = buffers[bool(trajectory.stance_is_left[start])]
             for first in range(start, stop, CHUNK_SAMPLES):
                 last = min(first + CHUNK_SAMPLES, stop)
@@ -223,19 +297,6 @@ class Clik:
                 orientation_error[first:last] = e_o[:count, 0]
                 solve_residual[first:last] = residual[:count, 0]
                 state[:12] = next_state[count - 1, :12]
-        lost = (
-            ~np.all(np.isfinite(q_rows), axis=1)
-            | ~(position_error <= LOST_TASK_M)
-            | ~(solve_residual <= SOLVE_RESIDUAL_LIMIT)
-        )
-        lost_at = int(np.argmax(lost)) if lost.any() else None
-        if lost_at is not None:
-            keep = max(lost_at - 1, 0)
-            q_rows[lost_at:] = q_rows[keep]
-            rate_rows[lost_at:] = 0.0
-        q_all = self.legs.join(q_rows, np.broadcast_to(q_other, (n, len(q_other))))
-        rate_all = self.legs.join(rate_rows, np.zeros((n, len(q_other))))
-        return IkSolution(q_all, rate_all, position_error, orientation_error, solve_residual, lost_at)
 
     @cached_property
     def _buffers(self) -> dict[bool, _Bound]:
@@ -308,6 +369,11 @@ class Clik:
     def jacobian_singular_values(self, q_rad: np.ndarray, stance_is_left: np.ndarray) -> np.ndarray:
         """(n, 12) singular values of the task Jacobian at joint vectors q (robot order), descending."""
         return np.linalg.svd(self.jacobians(q_rad, stance_is_left), compute_uv=False)
+
+
+def _row(array: np.ndarray, row: int) -> int:
+    """The address of row `row` of a C-contiguous array."""
+    return int(array.ctypes.data) + int(row) * array.strides[0]
 
 
 SCREEN_STRIDE = 10

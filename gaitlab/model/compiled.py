@@ -213,18 +213,29 @@ def _writable_in_place(target: np.ndarray, sample: tuple[int, ...], n: int, orde
     return n == 0 or (int(order.min()) >= 0 and int(order.max()) < len(target))
 
 
-def _lane_entry(function: ca.Function, dense: ca.Function) -> Any:
-    """The compiled lane code (`gaitlab.model.lanes`) of `function` (or of `dense`, its outputs
-    densified, expanded to SX) as a ctypes function, or None (no compiler, or code it cannot express)."""
-    name = "lanes_" + re.sub(r"\W", "_", function.name())
-    source = lane_source(function, name)
-    if source is None:
-        source = lane_source(dense.expand(), name)
+def c_function(name: str, source: str | None, arguments: int) -> Any:
+    """The function `name` of C `source` (`gaitlab.model.lanes`), built with `LANE_FLAGS` (cached), as
+    a ctypes function of `arguments` pointers and a count; None without a compiler or a source."""
     compiler = _compiler() if source is not None else None
     if source is None or compiler is None:
         return None
     library = ctypes.CDLL(str(_library(compiler, name, source.encode(), LANE_FLAGS)))
     entry = getattr(library, name)
     entry.restype = ctypes.c_int
-    entry.argtypes = [ctypes.c_void_p] * 4 + [ctypes.c_long]
+    entry.argtypes = [ctypes.c_void_p] * arguments + [ctypes.c_long]
     return entry
+
+
+def c_name(function: ca.Function, prefix: str) -> str:
+    """A C identifier for generated code of `function`."""
+    return prefix + re.sub(r"\W", "_", function.name())
+
+
+def _lane_entry(function: ca.Function, dense: ca.Function) -> Any:
+    """The compiled lane code (`gaitlab.model.lanes`) of `function` (or of `dense`, its outputs
+    densified, expanded to SX) as a ctypes function, or None (no compiler, or code it cannot express)."""
+    name = c_name(function, "lanes_")
+    source = lane_source(function, name)
+    if source is None:
+        source = lane_source(dense.expand(), name)
+    return c_function(name, source, 4)

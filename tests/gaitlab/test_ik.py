@@ -169,3 +169,18 @@ def test_the_batched_cholesky_test_against_the_eigenvalues() -> None:
     expected = least - shift > 0
     assert np.array_equal(has_cholesky_factor(gram, shift)[clear], expected[clear])
     assert 0.3 < expected.mean() < 0.7
+
+
+def test_the_compiled_run_loop_equals_casadis_chunked_mapaccum_bit_for_bit(walk: tuple) -> None:
+    """`solve` runs each stance run as one generated C loop; without a C compiler it runs CasADi's
+    mapaccum chunk by chunk. Both integrate the same steps: the same floats, the loss detection included."""
+    robot, trajectory, clik, solution = walk
+    assert clik.run_functions is not None
+    chunked = Clik(robot)
+    chunked.__dict__["run_functions"] = None  # as without a compiler
+    for gains in ((50.0, 50.0), (0.0, 0.0)):
+        expected = chunked.solve(trajectory, robot.q_standing_rad, *gains)
+        got = clik.solve(trajectory, robot.q_standing_rad, *gains) if gains != (50.0, 50.0) else solution
+        for name in ("q_rad", "qd_rad_s", "position_error_m", "orientation_error_rad", "solve_residual"):
+            assert np.array_equal(getattr(got, name), getattr(expected, name)), name
+        assert got.lost_at == expected.lost_at
