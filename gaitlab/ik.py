@@ -255,13 +255,14 @@ class Clik:
         task_rate = np.ascontiguousarray(trajectory.task_rate, dtype=float)
         next_state = np.empty((len(task), len(state)))
         pointer = ctypes.c_void_p
+        inputs = [_Rows(task), _Rows(task_rate)]
+        results = [_Rows(next_state), _Rows(rate_rows), *(_Rows(e) for e in errors)]
+        state_address = state.ctypes.data
         for start, stop in runs:
             functions[bool(trajectory.stance_is_left[start])](
-                state.ctypes.data,
-                (pointer * 3)(None, _row(task, start), _row(task_rate, start)),
-                (pointer * 5)(
-                    _row(next_state, start), _row(rate_rows, start), *(_row(e, start) for e in errors)
-                ),
+                state_address,
+                (pointer * 3)(None, *(r.at(start) for r in inputs)),
+                (pointer * 5)(*(r.at(start) for r in results)),
                 stop - start,
             )
             q_rows[start] = state[:12]
@@ -371,9 +372,14 @@ class Clik:
         return np.linalg.svd(self.jacobians(q_rad, stance_is_left), compute_uv=False)
 
 
-def _row(array: np.ndarray, row: int) -> int:
-    """The address of row `row` of a C-contiguous array."""
-    return int(array.ctypes.data) + int(row) * array.strides[0]
+class _Rows:
+    """The addresses of the rows of a C-contiguous array (numpy's `ctypes` attribute is slow to ask)."""
+
+    def __init__(self, array: np.ndarray):
+        self.address, self.stride = int(array.ctypes.data), array.strides[0]
+
+    def at(self, row: int) -> int:
+        return self.address + int(row) * self.stride
 
 
 SCREEN_STRIDE = 10
