@@ -6,9 +6,10 @@ Per sample, with the task in the sample's stance frame:
     L   = −½ (S(n_d) S(n_e) + S(s_d) S(s_e) + S(a_d) S(a_e))
     q̇   = J⁻¹ [ṗ_d + K_p e_p ; L⁻¹ (Lᵀ ω_d + K_o e_o) (torso) ; L⁻¹ (Lᵀ ω_d + K_o e_o) (swing)]
     q_{k+1} = q_k + q̇_k Δt
-ω_d follows from the RPY rates. J is the geometric task Jacobian of `gaitlab.model.kinematics`. The trajectory
-runs through compiled CasADi `mapaccum` chunks, one function per stance foot; at a change of stance foot the joint
-angles carry over and the task is read in the new stance frame.
+ω_d follows from the RPY rates. J is the geometric task Jacobian of `gaitlab.model.kinematics`. Each run of
+samples on one stance foot is one call of a compiled loop over the step function of that foot (generated C,
+`gaitlab.model.lanes.accumulate_source`; without a C compiler CasADi's `mapaccum` in chunks); at a change of
+stance foot the joint angles carry over and the task is read in the new stance frame.
 """
 
 from __future__ import annotations
