@@ -64,6 +64,9 @@ def test_dynamic_walk_to_a_checked_table(tmp_path: Path) -> None:
         median_s(lambda: _pipeline(dynamic), 7, cpu),
     )
     met = "met" if dynamic_cpu_s <= BAR_S else "NOT met"
+    measured = analysis.dynamics.correction_rounds + (
+        0 if analysis.dynamics.correction_change_is_bound else 1
+    )
     print(
         f"\n10 s walks, 1 kHz tables (first run with compilation or cache load: {first * 1000:.0f} ms; "
         f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)\n"
@@ -72,7 +75,8 @@ def test_dynamic_walk_to_a_checked_table(tmp_path: Path) -> None:
         f"  dynamic ({gait.duration_s:.2f} s): load + plan + correction + checks + table {dynamic_s * 1000:8.1f} ms"
         f"   (CPU time {dynamic_cpu_s * 1000:.1f} ms)\n"
         f"    of which load + pendulum plan                   {load_s * 1000:8.1f} ms\n"
-        f"    of which correction rounds ({analysis.dynamics.correction_rounds}) + analysis     {analyse_s * 1000:8.1f} ms\n"
+        f"    of which correction ({analysis.dynamics.correction_rounds} replans, {measured} CLIK + ZMP rounds) + analysis"
+        f" {analyse_s * 1000:8.1f} ms\n"
         f"  ratio dynamic / static                            {dynamic_s / static_s:8.2f} x"
         f"   (CPU time {dynamic_cpu_s / static_cpu_s:.2f} x)\n"
         f"  bar: the dynamic walk in at most {BAR_S * 1000:.0f} ms of CPU time, warm: {met} "
