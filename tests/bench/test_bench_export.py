@@ -3,6 +3,7 @@ in the same run (ratios, not wall-time assertions). Run with `make bench`."""
 
 from __future__ import annotations
 
+import os
 import resource
 import time
 from pathlib import Path
@@ -41,6 +42,7 @@ def test_export_of_a_10s_gait(tmp_path: Path) -> None:
         build_table(analysis, run_checks(analysis))
 
     pipeline_s = median_s(pipeline, 7)
+    pipeline_cpu_s = median_s(pipeline, 7, time.process_time_ns)
     stages = _stages(path, analyser)
     ik_s = median_s(
         lambda: analyser.clik.solve(analysis.trajectory, analysis.robot.q_standing_rad, 50.0, 50.0), 7
@@ -65,8 +67,9 @@ def test_export_of_a_10s_gait(tmp_path: Path) -> None:
     print(
         f"\n10 s gait, {samples} samples at 1 kHz (cache: {cache_directory()})\n"
         f"  first analysis (build/compile or cache load)    {first * 1000:8.1f} ms\n"
-        f"  load + trajectory + IK + all checks + table     {pipeline_s * 1000:8.1f} ms   (target 50 ms)\n"
-        f"  CLIK alone (compiled mapaccum)                  {ik_s * 1000:8.1f} ms\n"
+        f"  load + trajectory + IK + all checks + table     {pipeline_s * 1000:8.1f} ms   (target 50 ms; CPU time "
+        f"{pipeline_cpu_s * 1000:.1f} ms at a load average of {os.getloadavg()[0]:.1f})\n"
+        f"  CLIK alone (compiled loop per stance run)       {ik_s * 1000:8.1f} ms\n"
         f"  baseline: per-sample pinocchio + numpy CLIK     {baseline_s * 1000:8.1f} ms\n"
         f"  ratio baseline / whole pipeline                 {baseline_s / pipeline_s:8.1f} x   (target >= 10)\n"
         f"  ratio baseline / CLIK alone                     {baseline_s / ik_s:8.1f} x\n"
