@@ -17,6 +17,7 @@ import numpy as np
 
 from controllers.gravity import gravity_blend, right_support_weight
 from gaitlab.ik import SIDES_BY_FLAG, Clik, IkSolution
+from gaitlab.memory import keep_freed_memory
 from gaitlab.model.compiled import CompiledBatch
 from gaitlab.model.per_robot import per_robot
 from gaitlab.model.stability import MarginSamples, SupportPolygon, margins, phase_polygons
@@ -40,6 +41,7 @@ class Analyser:
     """Compiled per-sample functions of one robot, built once and reused for every gait."""
 
     def __init__(self, robot: Robot):
+        keep_freed_memory()  # the next gait reuses this one's arrays (`gaitlab.memory`)
         self.robot = robot
         self.clik = Clik(robot)
         self.legs = self.clik.legs
