@@ -11,7 +11,6 @@ are reused. The numbers computed are the same; the resident memory stays near it
 from __future__ import annotations
 
 import ctypes
-import ctypes.util
 from functools import lru_cache
 
 MMAP_THRESHOLD_BYTES = 32 << 20
@@ -26,10 +25,9 @@ _M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3
 def keep_freed_memory() -> bool:
     """Raise glibc's mmap and trim thresholds for this process (once); False where there is no glibc
     `mallopt` (other C libraries keep their own policy)."""
-    name = ctypes.util.find_library("c")
     try:
-        mallopt = ctypes.CDLL(name).mallopt
-    except (OSError, AttributeError, TypeError):
+        mallopt = ctypes.CDLL(None).mallopt  # the C library this process runs on
+    except (OSError, AttributeError):
         return False
     mallopt.argtypes, mallopt.restype = [ctypes.c_int, ctypes.c_int], ctypes.c_int
     return bool(mallopt(_M_MMAP_THRESHOLD, MMAP_THRESHOLD_BYTES)) and bool(
