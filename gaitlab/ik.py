@@ -6,13 +6,16 @@ Per sample, with the task in the sample's stance frame:
     L   = −½ (S(n_d) S(n_e) + S(s_d) S(s_e) + S(a_d) S(a_e))
     q̇   = J⁻¹ [ṗ_d + K_p e_p ; L⁻¹ (Lᵀ ω_d + K_o e_o) (torso) ; L⁻¹ (Lᵀ ω_d + K_o e_o) (swing)]
     q_{k+1} = q_k + q̇_k Δt
-ω_d follows from the RPY rates. J is the geometric task Jacobian of `gaitlab.model.kinematics`. The trajectory
-runs through compiled CasADi `mapaccum` chunks, one function per stance foot; at a change of stance foot the joint
-angles carry over and the task is read in the new stance frame.
+ω_d follows from the RPY rates. J is the geometric task Jacobian of `gaitlab.model.kinematics`. Each run of
+samples on one stance foot is one call of a compiled loop over the step function of that foot (generated C,
+`gaitlab.model.lanes.accumulate_source`; without a C compiler CasADi's `mapaccum` in chunks); at a change of
+stance foot the joint angles carry over and the task is read in the new stance frame.
 """
 
 from __future__ import annotations
 
+import ctypes
+from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Any
@@ -20,8 +23,9 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from gaitlab.model.compiled import CompiledBatch, compiled
+from gaitlab.model.compiled import CompiledBatch, c_function, c_name, compiled
 from gaitlab.model.kinematics import LegKinematics, evaluate_batch, leg_kinematics
+from gaitlab.model.lanes import accumulate_source
 from gaitlab.model.rotations import angular_velocity_of_rpy_rates, rpy_to_matrix, skew
 from gaitlab.phases.trajectory import Trajectory
 from runtime.robot.model import Robot
@@ -205,13 +209,81 @@ class Clik:
         solve_residual = np.empty(n)
         changes = np.flatnonzero(np.diff(trajectory.stance_is_left.astype(np.int8))) + 1
         state = np.concatenate([q_leg, q_other, [position_gain_per_s, orientation_gain_per_s, dt]])
-        task = np.zeros((CHUNK_SAMPLES, 12))
-        task_rate = np.zeros((CHUNK_SAMPLES, 12))
-        buffers = {
-            is_left: _Bound(function, [state, task, task_rate])
-            for is_left, function in self.chunk_functions.items()
-        }
-        for start, stop in zip(np.r_[0, changes], np.r_[changes, n], strict=True):
+        outputs = (q_rows, rate_rows, position_error, orientation_error, solve_residual)
+        runs = zip(np.r_[0, changes], np.r_[changes, n], strict=True)
+        if self.run_functions is not None:
+            self._integrate_runs(self.run_functions, trajectory, state, runs, outputs)
+        else:
+            self._integrate_chunks(trajectory, state, runs, outputs)
+        lost = (
+            ~np.all(np.isfinite(q_rows), axis=1)
+            | ~(position_error <= LOST_TASK_M)
+            | ~(solve_residual <= SOLVE_RESIDUAL_LIMIT)
+        )
+        lost_at = int(np.argmax(lost)) if lost.any() else None
+        if lost_at is not None:
+            keep = max(lost_at - 1, 0)
+            q_rows[lost_at:] = q_rows[keep]
+            rate_rows[lost_at:] = 0.0
+        q_all = self.legs.join(q_rows, np.broadcast_to(q_other, (n, len(q_other))))
+        rate_all = self.legs.join(rate_rows, np.zeros((n, len(q_other))))
+        return IkSolution(q_all, rate_all, position_error, orientation_error, solve_residual, lost_at)
+
+    @cached_property
+    def run_functions(self) -> dict[bool, Any] | None:
+        """`step_function` per stance (keyed by stance_is_left) compiled as one loop over a run of
+        samples on that stance (`gaitlab.model.lanes.accumulate_source`); None without a C compiler,
+        and `solve` runs `chunk_functions` instead."""
+        functions = {}
+        for is_left, side in SIDES_BY_FLAG:
+            step = self.step_function(side)
+            name = c_name(step, "run_")
+            functions[is_left] = c_function(name, accumulate_source(step, name), 3)
+        return None if any(f is None for f in functions.values()) else functions
+
+    def _integrate_runs(
+        self,
+        functions: dict[bool, Any],
+        trajectory: Trajectory,
+        state: np.ndarray,
+        runs: Iterable[tuple[int, int]],
+        outputs: tuple[np.ndarray, ...],
+    ) -> None:
+        """`solve`'s integration through `run_functions`: one call per run on one stance foot, writing
+        straight into `outputs` (q, q̇, |e_p|, |e_o|, residual; C-contiguous)."""
+        q_rows, rate_rows, *errors = outputs
+        task = np.ascontiguousarray(trajectory.task, dtype=float)
+        task_rate = np.ascontiguousarray(trajectory.task_rate, dtype=float)
+        next_state = np.empty((len(task), len(state)))
+        pointer = ctypes.c_void_p
+        inputs = [_Rows(task), _Rows(task_rate)]
+        results = [_Rows(next_state), _Rows(rate_rows), *(_Rows(e) for e in errors)]
+        state_address = state.ctypes.data
+        for start, stop in runs:
+            functions[bool(trajectory.stance_is_left[start])](
+                state_address,
+                (pointer * 3)(None, *(r.at(start) for r in inputs)),
+                (pointer * 5)(*(r.at(start) for r in results)),
+                stop - start,
+            )
+            q_rows[start] = state[:12]
+            q_rows[start + 1 : stop] = next_state[start : stop - 1, :12]
+            state[:12] = next_state[stop - 1, :12]
+
+    def _integrate_chunks(
+        self,
+        trajectory: Trajectory,
+        state_start: np.ndarray,
+        runs: Iterable[tuple[int, int]],
+        outputs: tuple[np.ndarray, ...],
+    ) -> None:
+        """`solve`'s integration through `chunk_functions`, `CHUNK_SAMPLES` at a time (the last chunk of
+        a run padded), into `outputs` (q, q̇, |e_p|, |e_o|, residual)."""
+        q_rows, rate_rows, position_error, orientation_error, solve_residual = outputs
+        buffers = self._buffers
+        state, task, task_rate = next(iter(buffers.values())).inputs
+        state[:] = state_start
+        for start, stop in runs:
             bound = buffers[bool(trajectory.stance_is_left[start])]
             for first in range(start, stop, CHUNK_SAMPLES):
                 last = min(first + CHUNK_SAMPLES, stop)
@@ -227,19 +299,17 @@ class Clik:
                 orientation_error[first:last] = e_o[:count, 0]
                 solve_residual[first:last] = residual[:count, 0]
                 state[:12] = next_state[count - 1, :12]
-        lost = (
-            ~np.all(np.isfinite(q_rows), axis=1)
-            | ~(position_error <= LOST_TASK_M)
-            | ~(solve_residual <= SOLVE_RESIDUAL_LIMIT)
-        )
-        lost_at = int(np.argmax(lost)) if lost.any() else None
-        if lost_at is not None:
-            keep = max(lost_at - 1, 0)
-            q_rows[lost_at:] = q_rows[keep]
-            rate_rows[lost_at:] = 0.0
-        q_all = self.legs.join(q_rows, np.broadcast_to(q_other, (n, len(q_other))))
-        rate_all = self.legs.join(rate_rows, np.zeros((n, len(q_other))))
-        return IkSolution(q_all, rate_all, position_error, orientation_error, solve_residual, lost_at)
+
+    @cached_property
+    def _buffers(self) -> dict[bool, _Bound]:
+        """The chunk functions bound to one set of input arrays (state, task, task rate), which `solve`
+        fills anew each time (binding costs about as much as a chunk's evaluation)."""
+        state = np.zeros(self.chunk_functions[True].size1_in(0))
+        task, task_rate = np.zeros((CHUNK_SAMPLES, 12)), np.zeros((CHUNK_SAMPLES, 12))
+        return {
+            is_left: _Bound(function, [state, task, task_rate])
+            for is_left, function in self.chunk_functions.items()
+        }
 
     @cached_property
     def jacobian_batches(self) -> dict[bool, CompiledBatch]:
@@ -301,6 +371,16 @@ class Clik:
     def jacobian_singular_values(self, q_rad: np.ndarray, stance_is_left: np.ndarray) -> np.ndarray:
         """(n, 12) singular values of the task Jacobian at joint vectors q (robot order), descending."""
         return np.linalg.svd(self.jacobians(q_rad, stance_is_left), compute_uv=False)
+
+
+class _Rows:
+    """The addresses of the rows of a C-contiguous array (numpy's `ctypes` attribute is slow to ask)."""
+
+    def __init__(self, array: np.ndarray):
+        self.address, self.stride = int(array.ctypes.data), array.strides[0]
+
+    def at(self, row: int) -> int:
+        return self.address + int(row) * self.stride
 
 
 SCREEN_STRIDE = 10
