@@ -29,15 +29,19 @@ step put down elsewhere shifts the rest of the gait with it. The stabilizer's ou
 change relative to the pelvis, (o_j − o_c, z_j), and the ankle torques; `runtime.balance` turns the
 former into joint angles through the leg Jacobians.
 
-Plain float arithmetic on preallocated state: it runs every control period.
+Compiled (`controllers.compiled`): each part of the law is a function over flat float64 blocks whose
+fields the `Layout`s below name (the gains, the state, what is measured, one plan row per period),
+so that the balance loop runs it inside its one compiled call per period.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
+
+from controllers.compiled import Layout, clip, compiled
 
 GRAVITY_M_S2 = 9.81
 AIRBORNE_BEFORE_LANDING_S = 0.05
@@ -53,7 +57,6 @@ ARRIVE_BEFORE_S = 0.05
 @dataclass(frozen=True)
 class StabilizerGains:
     """Gains and limits (SI units; robot.yaml's `stabilizer` section and the robot's model)."""
-
     mass_kg: float
     """Robot mass M [kg]."""
     sole_half_size_m: tuple[float, float]
@@ -94,67 +97,374 @@ class StabilizerGains:
     contact_force_N: float
     """A foot counts as loaded above this normal force (for the DCM blend and the load split) [N]."""
 
+    def block(self, period_s: float) -> np.ndarray:
+        """The gains as the compiled law reads them (`GAINS`), with the control period [s]."""
+        block = np.zeros(GAINS.size)
+        values = [getattr(self, f.name) for f in fields(self)]
+        flat = [float(x) for v in values for x in (v if isinstance(v, tuple) else (v,))]
+        block[:-1] = flat
+        block[DT] = period_s
+        return block
 
-def _clip(value: float, low: float, high: float) -> float:
-    return low if value < low else high if value > high else value
+
+GAINS = Layout()
+"""The gains block: `StabilizerGains`' fields in their order, then the control period."""
+MASS = GAINS.add()
+HALF_SIZE = GAINS.add(2)
+ZMP_GAIN = GAINS.add()
+COP_MARGIN = GAINS.add()
+FORCE_DIFFERENCE_RATE = GAINS.add()
+FORCE_DIFFERENCE_LEAK = GAINS.add()
+MAX_LEG_DIFFERENCE = GAINS.add()
+REACH_RATE = GAINS.add()
+MAX_REACH = GAINS.add()
+REACH_LEAK = GAINS.add()
+STEP_ALLOWANCE = GAINS.add(2)
+MAX_STEP = GAINS.add(2)
+STEP_RECOVERY = GAINS.add()
+STEP_RATE = GAINS.add()
+MIN_STEP_WIDTH = GAINS.add()
+EARLY_LANDING = GAINS.add()
+EARLY_LANDING_RATE = GAINS.add()
+TRUSTED_LOAD_SHARE = GAINS.add()
+CONTACT_FORCE = GAINS.add()
+DT = GAINS.add()
+"""The control period [s]."""
+
+STATE = Layout()
+"""The state block (booleans as 0 and 1). Feet are indexed 0 (left) and 1 (right)."""
+OFFSET = STATE.add(2, 2)
+"""o_j: each foot's horizontal offset from its planned position, the plan's world axes [m]."""
+HEIGHT = STATE.add(2)
+"""z_j: each foot's vertical offset from reaching and early landing [m]."""
+LEG_DIFFERENCE = STATE.add()
+"""The leg-length difference of the load-split control [m]."""
+LANDED = STATE.add(2)
+"""A swinging foot met the ground early and is held where it met it."""
+LANDED_AT = STATE.add(2, 2)
+"""Planned position when it met the ground (its offset then cancels the planned motion) [m]."""
+LANDED_OFFSET = STATE.add(2, 2)
+LANDED_HEIGHT = STATE.add(2)
+"""A landed foot's commanded height above the stance sole when it met the ground [m]."""
+WAS_PLANNED_DOWN = STATE.add(2)
+TOUCHED = STATE.add(2)
+"""The foot has met the ground since it was last planned down."""
+LOWERING = STATE.add(2)
+"""The swinging foot is being put down early (stepping)."""
+AIRBORNE = STATE.add(2)
+"""How long the foot has felt no ground during its swing [s]."""
+ANKLE_TORQUE = STATE.add(2, 2)
+"""Output: the ankle torques (pitch, roll) per foot [N·m]."""
+SOLE_OFFSET = STATE.add(2, 3)
+"""Output: each sole's change relative to the pelvis in the plan's world axes (x, y, z) [m]."""
+LOAD = STATE.add(2)
+"""Each foot's normal force the law works with: measured, or planned when not trusted [N]."""
+DCM_ERROR = STATE.add(2)
+"""Last blended DCM error in the plan's world axes [m] (for logs)."""
+LOADED = STATE.add(2)
+"""The feet the DCM blend and the ankles work with this period."""
+
+MEASURED = Layout()
+"""What the law reads each period, measured."""
+COM_IN_SOLE = MEASURED.add(2, 3)
+"""The CoM relative to each sole in its level heading frame [m]."""
+COM_RATE_IN_SOLE = MEASURED.add(2, 2)
+"""Its horizontal rate [m/s]."""
+SOLE_YAW_IN_LEVEL = MEASURED.add(2)
+"""Each sole's heading in the level frame [rad]."""
+RIGHT_FROM_LEFT = MEASURED.add(2)
+"""The right sole's position from the left one in the level frame (x, y) [m]."""
+FORCE = MEASURED.add(2)
+"""Each foot's normal force [N]."""
+IN_CONTACT = MEASURED.add(2)
+"""Each foot's detected contact."""
+
+ROW = Layout()
+"""One row of the plan (`runtime.balance.plan.BalancePlan`), feet in the order left, right."""
+PLAN_CONTACT = ROW.add(2)
+PLAN_COM_IN_SOLE = ROW.add(2, 3)
+"""Planned CoM relative to each sole, in the sole's heading frame [m]."""
+PLAN_COM_RATE = ROW.add(2, 2)
+"""Its horizontal rate [m/s]."""
+PLAN_RIGHT_SHARE = ROW.add()
+"""Planned share of the vertical load on the right foot."""
+PLAN_COP = ROW.add(2, 2)
+"""Planned centre of pressure of each foot in its sole frame [m]."""
+PLAN_SOLE_POSITION = ROW.add(2, 3)
+"""Planned sole positions in the row's world frame [m]."""
+PLAN_SOLE_YAW = ROW.add(2)
+PLAN_TIME_TO_TOUCHDOWN = ROW.add(2)
+PLAN_LANDING = ROW.add(2, 3)
+"""Where each foot is planned down next, row's world frame [m]."""
+PLAN_SWING_PROGRESS = ROW.add(2)
+PLAN_FRAME_YAW = ROW.add()
+PLAN_COM_ACCEL = ROW.add(3)
 
 
+@compiled
 def _toward(value: float, target: float, step: float) -> float:
     """`value` moved toward `target` by at most `step`."""
     return target if abs(target - value) <= step else value + math.copysign(step, target - value)
 
 
-class Stabilizer:
-    """The stabilizer's state (foot offsets, leg-length difference, landings); `update` each period.
+@compiled
+def reset(s: np.ndarray) -> None:
+    """A new run: every offset and integrator to zero, both feet planned down and touched."""
+    s[:] = 0.0
+    for j in range(2):
+        s[WAS_PLANNED_DOWN + j] = 1.0
+        s[TOUCHED + j] = 1.0
 
-    Feet are indexed 0 (left) and 1 (right). Arrays given to `update` are read, the outputs are
-    written into `ankle_torque_Nm` (2, 2: pitch, roll per foot) and `sole_offset_m` (2, 3: each
-    sole's change relative to the pelvis in the plan's world axes, x, y, z) [m].
-    """
+
+@compiled
+def rotate_offsets(s: np.ndarray, yaw_rad: float) -> None:
+    """Re-express the foot offsets in a world frame turned by `yaw_rad` (a new table's frame)."""
+    c, sn = math.cos(yaw_rad), math.sin(yaw_rad)
+    for store in (OFFSET, LANDED_OFFSET, LANDED_AT):
+        for j in range(2):
+            x, y = s[store + 2 * j], s[store + 2 * j + 1]
+            s[store + 2 * j], s[store + 2 * j + 1] = c * x + sn * y, -sn * x + c * y
+
+
+@compiled
+def update(g: np.ndarray, s: np.ndarray, m: np.ndarray, plan: np.ndarray, k: int) -> None:
+    """One period: the measured block `m` against row k of `plan`, into the state's outputs."""
+    p = plan[k]
+    share = p[PLAN_RIGHT_SHARE]
+    weight = g[MASS] * GRAVITY_M_S2
+    force_left, force_right = m[FORCE], m[FORCE + 1]
+    trusted = force_left + force_right >= g[TRUSTED_LOAD_SHARE] * weight
+    if trusted:
+        for j in range(2):
+            s[LOAD + j] = m[FORCE + j]
+            s[LOADED + j] = 1.0 if m[IN_CONTACT + j] > 0.0 and m[FORCE + j] > g[CONTACT_FORCE] else 0.0
+    else:  # the sensors miss load: the plan's split of the weight stands in for them
+        s[LOAD], s[LOAD + 1] = (1.0 - share) * weight, share * weight
+        s[LOADED], s[LOADED + 1] = p[PLAN_CONTACT], p[PLAN_CONTACT + 1]
+    pelvis_x = (1.0 - share) * s[OFFSET] + share * s[OFFSET + 2]
+    pelvis_y = (1.0 - share) * s[OFFSET + 1] + share * s[OFFSET + 3]
+    dcm_error(g, s, m, p, pelvis_x, pelvis_y)
+    dpx, dpy = g[ZMP_GAIN] * s[DCM_ERROR], g[ZMP_GAIN] * s[DCM_ERROR + 1]
+    # the level frame's axes against the plan's world axes: the left sole's heading difference
+    turn = m[SOLE_YAW_IN_LEVEL] - p[PLAN_SOLE_YAW]
+    c, sn = math.cos(turn), math.sin(turn)
+    rx, ry = m[RIGHT_FROM_LEFT], m[RIGHT_FROM_LEFT + 1]
+    segment_x, segment_y = c * rx + sn * ry, -sn * rx + c * ry  # left → right sole in the plan's axes
+    target_share = share
+    both_down = (p[PLAN_CONTACT] > 0.0 or s[LANDED] > 0.0) and (p[PLAN_CONTACT + 1] > 0.0 or s[LANDED + 1] > 0.0)
+    if both_down:
+        length2 = segment_x**2 + segment_y**2
+        along = (dpx * segment_x + dpy * segment_y) / length2
+        target_share = clip(share + along, 0.0, 1.0)
+        moved = target_share - share
+        dpx, dpy = dpx - moved * segment_x, dpy - moved * segment_y
+    ankles(g, s, p, dpx, dpy)
+    load_split(g, s, m, target_share, both_down and trusted)
+    touchdown(g, s, m, p, trusted)
+    if p[PLAN_CONTACT] != p[PLAN_CONTACT + 1]:
+        step(g, s, p)
+    for j in range(2):
+        s[SOLE_OFFSET + 3 * j] = s[OFFSET + 2 * j] - pelvis_x
+        s[SOLE_OFFSET + 3 * j + 1] = s[OFFSET + 2 * j + 1] - pelvis_y
+    half = 0.5 * s[LEG_DIFFERENCE]
+    s[SOLE_OFFSET + 2] = s[HEIGHT] - half  # a longer leg takes more load
+    s[SOLE_OFFSET + 5] = s[HEIGHT + 1] + half
+
+
+@compiled
+def dcm_error(g: np.ndarray, s: np.ndarray, m: np.ndarray, p: np.ndarray, pelvis_x: float, pelvis_y: float) -> None:
+    """The DCM error blended over the loaded feet by load, in the plan's world axes [m]; the
+    planned-down feet with equal weights when none is loaded."""
+    total = 0.0
+    ex = ey = 0.0
+    any_loaded = s[LOADED] > 0.0 or s[LOADED + 1] > 0.0
+    for j in range(2):
+        loaded = s[LOADED + j] > 0.0
+        if not (loaded if any_loaded else p[PLAN_CONTACT + j] > 0.0):
+            continue
+        weight = s[LOAD + j] if loaded else 1.0
+        omega = math.sqrt(GRAVITY_M_S2 / p[PLAN_COM_IN_SOLE + 3 * j + 2])
+        yaw = p[PLAN_SOLE_YAW + j]
+        c, sn = math.cos(yaw), math.sin(yaw)
+        # the planned CoM relative to foot j moves by the pelvis offset less the foot's own
+        shift_x, shift_y = pelvis_x - s[OFFSET + 2 * j], pelvis_y - s[OFFSET + 2 * j + 1]
+        ref_x = p[PLAN_COM_IN_SOLE + 3 * j] + c * shift_x + sn * shift_y
+        ref_y = p[PLAN_COM_IN_SOLE + 3 * j + 1] - sn * shift_x + c * shift_y
+        jx = m[COM_IN_SOLE + 3 * j] + m[COM_RATE_IN_SOLE + 2 * j] / omega - ref_x - p[PLAN_COM_RATE + 2 * j] / omega
+        jy = (
+            m[COM_IN_SOLE + 3 * j + 1]
+            + m[COM_RATE_IN_SOLE + 2 * j + 1] / omega
+            - ref_y
+            - p[PLAN_COM_RATE + 2 * j + 1] / omega
+        )
+        ex += weight * (c * jx - sn * jy)
+        ey += weight * (sn * jx + c * jy)
+        total += weight
+    s[DCM_ERROR], s[DCM_ERROR + 1] = (ex / total, ey / total) if total > 0.0 else (0.0, 0.0)
+
+
+@compiled
+def ankles(g: np.ndarray, s: np.ndarray, p: np.ndarray, dpx: float, dpy: float) -> None:
+    """Ankle torques moving each loaded foot's CoP by (dpx, dpy) (world axes), inside its sole."""
+    half_x, half_y = g[HALF_SIZE] - g[COP_MARGIN], g[HALF_SIZE + 1] - g[COP_MARGIN]
+    for j in range(2):
+        if s[LOADED + j] <= 0.0:
+            s[ANKLE_TORQUE + 2 * j] = s[ANKLE_TORQUE + 2 * j + 1] = 0.0
+            continue
+        yaw = p[PLAN_SOLE_YAW + j]
+        c, sn = math.cos(yaw), math.sin(yaw)
+        sx, sy = c * dpx + sn * dpy, -sn * dpx + c * dpy  # in the sole frame
+        cop_x, cop_y = p[PLAN_COP + 2 * j], p[PLAN_COP + 2 * j + 1]
+        sx = clip(cop_x + sx, -half_x, half_x) - cop_x
+        sy = clip(cop_y + sy, -half_y, half_y) - cop_y
+        f = s[LOAD + j]
+        s[ANKLE_TORQUE + 2 * j] = f * sx
+        s[ANKLE_TORQUE + 2 * j + 1] = -f * sy
+
+
+@compiled
+def load_split(g: np.ndarray, s: np.ndarray, m: np.ndarray, target_share: float, both_down: bool) -> None:
+    """Foot-force difference control: the leg-length difference integrates the load-split error."""
+    error = 0.0
+    total = m[FORCE] + m[FORCE + 1]
+    if both_down and total > g[CONTACT_FORCE]:
+        error = (1.0 - 2.0 * target_share) * total - (m[FORCE] - m[FORCE + 1])
+    rate = g[FORCE_DIFFERENCE_RATE] * error - s[LEG_DIFFERENCE] / g[FORCE_DIFFERENCE_LEAK]
+    s[LEG_DIFFERENCE] = clip(s[LEG_DIFFERENCE] + g[DT] * rate, -g[MAX_LEG_DIFFERENCE], g[MAX_LEG_DIFFERENCE])
+
+
+@compiled
+def touchdown(g: np.ndarray, s: np.ndarray, m: np.ndarray, p: np.ndarray, trusted: bool) -> None:
+    """Late touchdown: keep reaching down while the sensors account for the weight (`trusted`:
+    else the foot already carries the load they miss); early touchdown: stay where the ground
+    was met (at the height above the stance sole it was commanded to then), the load then
+    coming from the load-split control rather than from a leg pressed toward the plan's floor."""
+    dt = g[DT]
+    for j in range(2):
+        planned = p[PLAN_CONTACT + j] > 0.0
+        in_contact = m[IN_CONTACT + j] > 0.0
+        if not planned and s[WAS_PLANNED_DOWN + j] > 0.0:  # lift-off: the swing starts as planned
+            s[TOUCHED + j] = s[LANDED + j] = s[LOWERING + j] = 0.0
+            s[AIRBORNE + j] = 0.0
+            s[HEIGHT + j] = 0.0
+        s[WAS_PLANNED_DOWN + j] = 1.0 if planned else 0.0
+        if planned:
+            s[LANDED + j] = s[LOWERING + j] = 0.0
+            if in_contact or not trusted:
+                s[TOUCHED + j] = 1.0
+            if s[TOUCHED + j] <= 0.0:
+                s[HEIGHT + j] = max(-g[MAX_REACH], s[HEIGHT + j] - g[REACH_RATE] * dt)
+            else:
+                s[HEIGHT + j] *= 1.0 - dt / g[REACH_LEAK]
+            continue
+        stance = 1 - j
+        if not in_contact:
+            s[AIRBORNE + j] += dt
+        elif (
+            s[LANDED + j] <= 0.0
+            and s[AIRBORNE + j] >= AIRBORNE_BEFORE_LANDING_S
+            and (p[PLAN_SWING_PROGRESS + j] >= LANDING_FROM or s[LOWERING + j] > 0.0)
+        ):
+            s[LANDED + j] = s[TOUCHED + j] = 1.0
+            for a in range(2):
+                s[LANDED_AT + 2 * j + a] = p[PLAN_SOLE_POSITION + 3 * j + a]
+                s[LANDED_OFFSET + 2 * j + a] = s[OFFSET + 2 * j + a]
+            commanded = p[PLAN_SOLE_POSITION + 3 * j + 2] - p[PLAN_SOLE_POSITION + 3 * stance + 2]
+            s[LANDED_HEIGHT + j] = commanded + s[HEIGHT + j] - s[HEIGHT + stance]
+        if s[LANDED + j] > 0.0:
+            # hold the foot where it met the ground: cancel the planned motion since then
+            for a in range(2):
+                s[OFFSET + 2 * j + a] = s[LANDED_OFFSET + 2 * j + a] - (
+                    p[PLAN_SOLE_POSITION + 3 * j + a] - s[LANDED_AT + 2 * j + a]
+                )
+            planned_above = p[PLAN_SOLE_POSITION + 3 * j + 2] - p[PLAN_SOLE_POSITION + 3 * stance + 2]
+            s[HEIGHT + j] = s[LANDED_HEIGHT + j] - planned_above + s[HEIGHT + stance]
+
+
+@compiled
+def _step_target(
+    g: np.ndarray, value: float, cop: float, axis: int, grow: float, shift: float
+) -> float:
+    """Along one axis of the stance sole's heading frame: the change of the landing that takes the
+    predicted DCM error at touchdown back within what the double support absorbs [m]."""
+    half = g[HALF_SIZE + axis] - g[COP_MARGIN]
+    allowance, largest = g[STEP_ALLOWANCE + axis], g[MAX_STEP + axis]
+    gain = max(g[ZMP_GAIN], 1.0)
+    saturated = (clip(cop + gain * value, -half, half) - cop) / gain  # held by the CoP
+    predicted = saturated + (value - saturated) * grow
+    excess = predicted - clip(predicted, -allowance, allowance)
+    return clip(excess - g[STEP_RECOVERY] * shift, -largest, largest)
+
+
+@compiled
+def step(g: np.ndarray, s: np.ndarray, p: np.ndarray) -> None:
+    """Move the swinging foot's landing by the DCM error the ankles will not absorb by then."""
+    dt = g[DT]
+    stance = 0 if p[PLAN_CONTACT] > 0.0 else 1
+    swing = 1 - stance
+    if s[LANDED + swing] > 0.0 or s[AIRBORNE + swing] <= 0.0 or p[PLAN_SOLE_POSITION + 3 * swing + 2] < LIFTED_M:
+        return  # a foot on the ground stays where it is
+    omega = math.sqrt(GRAVITY_M_S2 / p[PLAN_COM_IN_SOLE + 3 * stance + 2])
+    grow = math.exp(omega * p[PLAN_TIME_TO_TOUCHDOWN + swing])
+    yaw = p[PLAN_SOLE_YAW + stance]
+    c, sn = math.cos(yaw), math.sin(yaw)
+    ex, ey = s[DCM_ERROR], s[DCM_ERROR + 1]
+    fx, fy = c * ex + sn * ey, -sn * ex + c * ey  # in the stance sole's heading frame
+    # the stance foot's shift from the plan, in its heading frame: the landing takes back a share
+    ox, oy = s[OFFSET + 2 * stance], s[OFFSET + 2 * stance + 1]
+    shift_x, shift_y = c * ox + sn * oy, -sn * ox + c * oy
+    target_x = _step_target(g, fx, p[PLAN_COP + 2 * stance], 0, grow, shift_x)
+    target_y = _step_target(g, fy, p[PLAN_COP + 2 * stance + 1], 1, grow, shift_y)
+    recovery = g[STEP_RECOVERY]
+    early = math.hypot(target_x + recovery * shift_x, target_y + recovery * shift_y)
+    # never closer to the stance sole than the minimum width (sideways, in its heading frame)
+    side = 1.0 if swing == 0 else -1.0
+    dx = p[PLAN_LANDING + 3 * swing] - p[PLAN_SOLE_POSITION + 3 * stance]
+    dy = p[PLAN_LANDING + 3 * swing + 1] - p[PLAN_SOLE_POSITION + 3 * stance + 1]
+    landing_y = -sn * dx + c * dy
+    if side * (landing_y + target_y) < g[MIN_STEP_WIDTH]:
+        target_y = side * g[MIN_STEP_WIDTH] - landing_y
+    goal_x = ox + c * target_x - sn * target_y
+    goal_y = oy + sn * target_x + c * target_y
+    # smoothly, to arrive shortly before the planned touchdown, and never faster than the rate
+    left = max(p[PLAN_TIME_TO_TOUCHDOWN + swing] - ARRIVE_BEFORE_S, dt)
+    for axis, goal in ((0, goal_x), (1, goal_y)):
+        at = OFFSET + 2 * swing + axis
+        distance = abs(goal - s[at])
+        rate = min(g[STEP_RATE] * dt, distance * dt / left)
+        s[at] = _toward(s[at], goal, rate)
+    if early > g[EARLY_LANDING]:
+        s[LOWERING + swing] = 1.0
+    if s[LOWERING + swing] > 0.0:
+        s[HEIGHT + swing] -= g[EARLY_LANDING_RATE] * dt
+
+
+class Stabilizer:
+    """The law with its own blocks, one period at a time (for tests and tools; the balance loop runs
+    the compiled functions on its buffer). Outputs are views into the state."""
 
     def __init__(self, gains: StabilizerGains, period_s: float):
         self.gains = gains
         self.dt = period_s
-        self.ankle_torque_Nm = np.zeros((2, 2))
-        self.sole_offset_m = np.zeros((2, 3))
-        self._load_N = np.zeros(2)
-        """Each foot's normal force the stabilizer works with: measured, or planned when not trusted [N]."""
-        self.dcm_error_m = np.zeros(2)
-        """Last blended DCM error in the plan's world axes [m] (for logs)."""
-        self.offset_m = np.zeros((2, 2))
+        self._gains = gains.block(period_s)
+        self.state = np.zeros(STATE.size)
+        self._measured = np.zeros(MEASURED.size)
+        self._row = np.zeros((1, ROW.size))
+        view = STATE.view
+        self.ankle_torque_Nm = view(self.state, ANKLE_TORQUE, 2, 2)
+        self.sole_offset_m = view(self.state, SOLE_OFFSET, 2, 3)
+        self.offset_m = view(self.state, OFFSET, 2, 2)
+        self.height_m = view(self.state, HEIGHT, 2)
+        self.landed = view(self.state, LANDED, 2)
+        self.dcm_error_m = view(self.state, DCM_ERROR, 2)
         self.reset()
 
-    def reset(self) -> None:
-        """A new run: every offset and integrator to zero."""
-        self.offset_m[:] = 0.0
-        self.height_m = [0.0, 0.0]
-        """z_j: each foot's vertical offset from reaching and early landing [m]."""
-        self.leg_difference_m = 0.0
-        self.landed = [False, False]
-        """A swinging foot met the ground early and is held where it met it."""
-        self.landed_at_m = np.zeros((2, 2))
-        """Planned position when it met the ground (its offset then cancels the planned motion)."""
-        self.landed_offset_m = np.zeros((2, 2))
-        self.landed_height_m = [0.0, 0.0]
-        """A landed foot's commanded height above the stance sole when it met the ground [m]."""
-        self.was_planned_down = [True, True]
-        self.touched = [True, True]
-        """The foot has met the ground since it was last planned down."""
-        self.lowering = [False, False]
-        """The swinging foot is being put down early (stepping)."""
-        self.airborne_s = [0.0, 0.0]
-        """How long the foot has felt no ground during its swing [s]."""
-        self.ankle_torque_Nm[:] = 0.0
-        self.sole_offset_m[:] = 0.0
-        self.dcm_error_m[:] = 0.0
+    @property
+    def leg_difference_m(self) -> float:
+        return float(self.state[LEG_DIFFERENCE])
 
-    def rotate_offsets(self, yaw_rad: float) -> None:
-        """Re-express the foot offsets in a world frame turned by `yaw_rad` (a new table's frame)."""
-        c, s = math.cos(yaw_rad), math.sin(yaw_rad)
-        for store in (self.offset_m, self.landed_offset_m, self.landed_at_m):
-            for j in range(2):
-                x, y = store[j]
-                store[j] = (c * x + s * y, -s * x + c * y)
+    def reset(self) -> None:
+        reset(self.state)
 
     def update(
         self,
@@ -166,218 +476,25 @@ class Stabilizer:
         in_contact: tuple[bool, bool],
         plan: PlanRow,
     ) -> None:
-        """One period. Measured: the CoM relative to each sole in its level heading frame (2, 3) [m]
-        and its horizontal rate (2, 2) [m/s], each sole's heading in the level frame (2,) [rad], the
-        right sole's position from the left one in the level frame (x, y) [m], each foot's normal force
-        (2,) [N] and detected contact; `plan` the table's row."""
-        g = self.gains
-        o = self.offset_m
-        share = plan.right_share
-        weight = g.mass_kg * GRAVITY_M_S2
-        trusted = float(force_N[0]) + float(force_N[1]) >= g.trusted_load_share * weight
-        load = self._load_N
-        if trusted:
-            load[:] = force_N
-            loaded = [in_contact[j] and force_N[j] > g.contact_force_N for j in range(2)]
-        else:  # the sensors miss load: the plan's split of the weight stands in for them
-            load[:] = ((1.0 - share) * weight, share * weight)
-            loaded = [bool(plan.contact[0]), bool(plan.contact[1])]
-        pelvis = ((1.0 - share) * o[0, 0] + share * o[1, 0], (1.0 - share) * o[0, 1] + share * o[1, 1])
-        error = self._dcm_error(com_in_sole_m, com_rate_in_sole_m_s, load, loaded, pelvis, plan)
-        dpx, dpy = g.zmp_gain * error[0], g.zmp_gain * error[1]
-        # the level frame's axes against the plan's world axes: the left sole's heading difference
-        turn = float(sole_yaw_in_level_rad[0]) - float(plan.sole_yaw_rad[0])
-        c, s = math.cos(turn), math.sin(turn)
-        rx, ry = float(right_sole_from_left_m[0]), float(right_sole_from_left_m[1])
-        segment = (c * rx + s * ry, -s * rx + c * ry)  # left → right sole in the plan's axes
-        target_share = share
-        if (plan.contact[0] or self.landed[0]) and (plan.contact[1] or self.landed[1]):
-            length2 = segment[0] ** 2 + segment[1] ** 2
-            along = (dpx * segment[0] + dpy * segment[1]) / length2
-            target_share = _clip(share + along, 0.0, 1.0)
-            moved = target_share - share
-            dpx, dpy = dpx - moved * segment[0], dpy - moved * segment[1]
-        self._ankles(dpx, dpy, load, loaded, plan)
-        both_down = (plan.contact[0] or self.landed[0]) and (plan.contact[1] or self.landed[1])
-        self._load_split(target_share, force_N, bool(both_down) and trusted)
-        self._touchdown(in_contact, trusted, plan)
-        if plan.contact[0] != plan.contact[1]:
-            self._step(error, plan)
-        for j in range(2):
-            self.sole_offset_m[j, 0] = o[j, 0] - pelvis[0]
-            self.sole_offset_m[j, 1] = o[j, 1] - pelvis[1]
-        half = 0.5 * self.leg_difference_m
-        self.sole_offset_m[0, 2] = self.height_m[0] - half  # a longer leg takes more load
-        self.sole_offset_m[1, 2] = self.height_m[1] + half
-
-    def _dcm_error(
-        self,
-        com: np.ndarray,
-        rate: np.ndarray,
-        force_N: np.ndarray,
-        loaded: list[bool],
-        pelvis: tuple[float, float],
-        plan: PlanRow,
-    ) -> np.ndarray:
-        """The DCM error blended over the loaded feet by load, in the plan's world axes [m]."""
-        total = 0.0
-        ex = ey = 0.0
-        feet = [j for j in range(2) if loaded[j]] or [j for j in range(2) if plan.contact[j]]
-        for j in feet:
-            weight = float(force_N[j]) if loaded[j] else 1.0
-            reference = plan.com_in_sole_m[j]
-            omega = math.sqrt(GRAVITY_M_S2 / float(reference[2]))
-            yaw = float(plan.sole_yaw_rad[j])
-            c, s = math.cos(yaw), math.sin(yaw)
-            # the planned CoM relative to foot j moves by the pelvis offset less the foot's own
-            shift_x, shift_y = pelvis[0] - self.offset_m[j, 0], pelvis[1] - self.offset_m[j, 1]
-            ref_x = float(reference[0]) + c * shift_x + s * shift_y
-            ref_y = float(reference[1]) - s * shift_x + c * shift_y
-            jx = (
-                float(com[j, 0])
-                + float(rate[j, 0]) / omega
-                - ref_x
-                - float(plan.com_rate_in_sole_m_s[j, 0]) / omega
-            )
-            jy = (
-                float(com[j, 1])
-                + float(rate[j, 1]) / omega
-                - ref_y
-                - float(plan.com_rate_in_sole_m_s[j, 1]) / omega
-            )
-            ex += weight * (c * jx - s * jy)
-            ey += weight * (s * jx + c * jy)
-            total += weight
-        self.dcm_error_m[:] = (ex / total, ey / total) if total > 0.0 else (0.0, 0.0)
-        return self.dcm_error_m
-
-    def _ankles(self, dpx: float, dpy: float, force_N: np.ndarray, loaded: list[bool], plan: PlanRow) -> None:
-        """Ankle torques moving each loaded foot's CoP by (dpx, dpy) (world axes), inside its sole."""
-        g = self.gains
-        half_x, half_y = g.sole_half_size_m[0] - g.cop_margin_m, g.sole_half_size_m[1] - g.cop_margin_m
-        for j in range(2):
-            if not loaded[j]:
-                self.ankle_torque_Nm[j] = 0.0
-                continue
-            yaw = float(plan.sole_yaw_rad[j])
-            c, s = math.cos(yaw), math.sin(yaw)
-            sx, sy = c * dpx + s * dpy, -s * dpx + c * dpy  # in the sole frame
-            cop_x, cop_y = float(plan.cop_in_sole_m[j, 0]), float(plan.cop_in_sole_m[j, 1])
-            sx = _clip(cop_x + sx, -half_x, half_x) - cop_x
-            sy = _clip(cop_y + sy, -half_y, half_y) - cop_y
-            f = float(force_N[j])
-            self.ankle_torque_Nm[j, 0] = f * sx
-            self.ankle_torque_Nm[j, 1] = -f * sy
-
-    def _load_split(self, target_share: float, force_N: np.ndarray, both_down: bool) -> None:
-        """Foot-force difference control: the leg-length difference integrates the load-split error."""
-        g = self.gains
-        error = 0.0
-        total = float(force_N[0]) + float(force_N[1])
-        if both_down and total > g.contact_force_N:
-            error = (1.0 - 2.0 * target_share) * total - (float(force_N[0]) - float(force_N[1]))
-        rate = g.force_difference_m_per_N_s * error - self.leg_difference_m / g.force_difference_leak_s
-        self.leg_difference_m = _clip(
-            self.leg_difference_m + self.dt * rate, -g.max_leg_difference_m, g.max_leg_difference_m
-        )
-
-    def _touchdown(self, in_contact: tuple[bool, bool], trusted: bool, plan: PlanRow) -> None:
-        """Late touchdown: keep reaching down while the sensors account for the weight (`trusted`:
-        else the foot already carries the load they miss); early touchdown: stay where the ground
-        was met (at the height above the stance sole it was commanded to then), the load then
-        coming from the load-split control rather than from a leg pressed toward the plan's floor."""
-        g = self.gains
-        for j in range(2):
-            planned = bool(plan.contact[j])
-            if not planned and self.was_planned_down[j]:  # lift-off: the swing starts as planned
-                self.touched[j] = self.landed[j] = self.lowering[j] = False
-                self.airborne_s[j] = 0.0
-                self.height_m[j] = 0.0
-            self.was_planned_down[j] = planned
-            if planned:
-                self.landed[j] = self.lowering[j] = False
-                self.touched[j] = self.touched[j] or in_contact[j] or not trusted
-                if not self.touched[j]:
-                    self.height_m[j] = max(-g.max_reach_m, self.height_m[j] - g.reach_rate_m_s * self.dt)
-                else:
-                    self.height_m[j] *= 1.0 - self.dt / g.reach_leak_s
-                continue
-            if not in_contact[j]:
-                self.airborne_s[j] += self.dt
-            elif (
-                not self.landed[j]
-                and self.airborne_s[j] >= AIRBORNE_BEFORE_LANDING_S
-                and (plan.swing_progress[j] >= LANDING_FROM or self.lowering[j])
-            ):
-                self.landed[j] = self.touched[j] = True
-                self.landed_at_m[j] = plan.sole_position_m[j, :2]
-                self.landed_offset_m[j] = self.offset_m[j]
-                commanded = float(plan.sole_position_m[j, 2] - plan.sole_position_m[1 - j, 2])
-                self.landed_height_m[j] = commanded + self.height_m[j] - self.height_m[1 - j]
-            if self.landed[j]:
-                # hold the foot where it met the ground: cancel the planned motion since then
-                self.offset_m[j] = self.landed_offset_m[j] - (
-                    plan.sole_position_m[j, :2] - self.landed_at_m[j]
-                )
-                stance = 1 - j
-                planned_above = float(plan.sole_position_m[j, 2] - plan.sole_position_m[stance, 2])
-                self.height_m[j] = self.landed_height_m[j] - planned_above + self.height_m[stance]
-
-    def _step(self, error: np.ndarray, plan: PlanRow) -> None:
-        """Move the swinging foot's landing by the DCM error the ankles will not absorb by then."""
-        g = self.gains
-        stance = 0 if plan.contact[0] else 1
-        swing = 1 - stance
-        if self.landed[swing] or self.airborne_s[swing] <= 0.0 or plan.sole_position_m[swing, 2] < LIFTED_M:
-            return  # a foot on the ground stays where it is
-        reference = plan.com_in_sole_m[stance]
-        omega = math.sqrt(GRAVITY_M_S2 / float(reference[2]))
-        grow = math.exp(omega * float(plan.time_to_touchdown_s[swing]))
-        yaw = float(plan.sole_yaw_rad[stance])
-        c, s = math.cos(yaw), math.sin(yaw)
-        ex, ey = float(error[0]), float(error[1])
-        fx, fy = c * ex + s * ey, -s * ex + c * ey  # in the stance sole's heading frame
-        cop_x, cop_y = float(plan.cop_in_sole_m[stance, 0]), float(plan.cop_in_sole_m[stance, 1])
-        reach = (g.sole_half_size_m[0] - g.cop_margin_m, g.sole_half_size_m[1] - g.cop_margin_m)
-        # the stance foot's shift from the plan, in its heading frame: the landing takes back a share
-        shift_x = c * self.offset_m[stance, 0] + s * self.offset_m[stance, 1]
-        shift_y = -s * self.offset_m[stance, 0] + c * self.offset_m[stance, 1]
-        target = []
-        for value, cop, half, allowance, largest, shift in zip(
-            (fx, fy), (cop_x, cop_y), reach, g.step_allowance_m, g.max_step_m, (shift_x, shift_y), strict=True
+        """One period (the measured fields of `MEASURED`, in their units, and the plan's row)."""
+        m = self._measured
+        for offset, value in (
+            (COM_IN_SOLE, com_in_sole_m),
+            (COM_RATE_IN_SOLE, com_rate_in_sole_m_s),
+            (SOLE_YAW_IN_LEVEL, sole_yaw_in_level_rad),
+            (RIGHT_FROM_LEFT, right_sole_from_left_m),
+            (FORCE, force_N),
+            (IN_CONTACT, np.asarray(in_contact, dtype=float)),
         ):
-            gain = max(g.zmp_gain, 1.0)
-            saturated = (_clip(cop + gain * value, -half, half) - cop) / gain  # held by the CoP
-            predicted = saturated + (value - saturated) * grow
-            excess = predicted - _clip(predicted, -allowance, allowance)
-            target.append(_clip(excess - g.step_recovery * shift, -largest, largest))
-        early = math.hypot(target[0] + g.step_recovery * shift_x, target[1] + g.step_recovery * shift_y)
-        # never closer to the stance sole than the minimum width (sideways, in its heading frame)
-        side = 1.0 if swing == 0 else -1.0
-        dx = float(plan.landing_position_m[swing, 0] - plan.sole_position_m[stance, 0])
-        dy = float(plan.landing_position_m[swing, 1] - plan.sole_position_m[stance, 1])
-        landing_y = -s * dx + c * dy
-        if side * (landing_y + target[1]) < g.min_step_width_m:
-            target[1] = side * g.min_step_width_m - landing_y
-        goal = (
-            self.offset_m[stance, 0] + c * target[0] - s * target[1],
-            self.offset_m[stance, 1] + s * target[0] + c * target[1],
-        )
-        # smoothly, to arrive shortly before the planned touchdown, and never faster than the rate
-        left = max(float(plan.time_to_touchdown_s[swing]) - ARRIVE_BEFORE_S, self.dt)
-        for axis in range(2):
-            distance = abs(goal[axis] - self.offset_m[swing, axis])
-            step = min(g.step_rate_m_s * self.dt, distance * self.dt / left)
-            self.offset_m[swing, axis] = _toward(self.offset_m[swing, axis], goal[axis], step)
-        if early > g.early_landing_m:
-            self.lowering[swing] = True
-        if self.lowering[swing]:
-            self.height_m[swing] -= g.early_landing_rate_m_s * self.dt
+            flat = np.ravel(value)
+            m[offset : offset + flat.size] = flat
+        self._row[0] = plan.packed()
+        update(self._gains, self.state, m, self._row, 0)
 
 
 @dataclass(frozen=True)
 class PlanRow:
-    """One row of the plan the stabilizer reads (`runtime.balance.plan.BalancePlan` row views)."""
+    """One row of the plan the stabilizer reads, as arrays (`packed` gives the `ROW` block)."""
 
     contact: np.ndarray
     com_in_sole_m: np.ndarray
@@ -389,3 +506,21 @@ class PlanRow:
     time_to_touchdown_s: np.ndarray
     landing_position_m: np.ndarray
     swing_progress: np.ndarray
+
+    def packed(self) -> np.ndarray:
+        row = np.zeros(ROW.size)
+        for offset, value in (
+            (PLAN_CONTACT, self.contact),
+            (PLAN_COM_IN_SOLE, self.com_in_sole_m),
+            (PLAN_COM_RATE, self.com_rate_in_sole_m_s),
+            (PLAN_RIGHT_SHARE, self.right_share),
+            (PLAN_COP, self.cop_in_sole_m),
+            (PLAN_SOLE_POSITION, self.sole_position_m),
+            (PLAN_SOLE_YAW, self.sole_yaw_rad),
+            (PLAN_TIME_TO_TOUCHDOWN, self.time_to_touchdown_s),
+            (PLAN_LANDING, self.landing_position_m),
+            (PLAN_SWING_PROGRESS, self.swing_progress),
+        ):
+            flat = np.ravel(np.asarray(value, dtype=float))
+            row[offset : offset + flat.size] = flat
+        return row
