@@ -1,21 +1,78 @@
 """The controllers' compiled form: numba's `njit` with the project's settings, and named fields of
 one flat float64 buffer, so that a control tick is one compiled call on preallocated arrays.
 
-`compiled` caches the machine code beside the sources (`cache=True`): only the first run after a
-change of the source compiles it. A `Layout` names the fields of one concept's block of a buffer
+`compiled` caches the machine code on disk (numba's cache, in `__pycache__` beside the sources or
+the user's cache folder): only the first run after a change compiles it. numba's own cache checks
+only the file that defines a function, not the files of the compiled functions it calls (which it
+compiles into it), so here a function's cache is keyed on its file and on every file of compiled
+functions defined before it (its callees are among them). A `Layout` names the fields of one concept's block of a buffer
 (offsets from the block's start; integers such as joint indices are stored as floats); its offsets
 are plain ints, which numba freezes as constants.
 """
 
 from __future__ import annotations
 
+import hashlib
+import inspect
 import math
+from collections.abc import Callable
+from functools import cache
+from pathlib import Path
+from typing import Any, TypeVar
 
 import numba
 import numpy as np
+from numba.core.caching import CompileResultCacheImpl, FunctionCache, InTreeCacheLocator, UserWideCacheLocator
 
-compiled = numba.njit(cache=True)
-"""Compile a function to machine code (numba, cached on disk)."""
+_SOURCES: list[str] = []
+"""The files of the compiled functions, in the order their first function was defined."""
+
+
+@cache
+def _file_hash(path: str) -> bytes:
+    return hashlib.sha256(Path(path).read_bytes()).digest()
+
+
+class _SourcesStamp:
+    """A cache locator whose stamp covers the function's file and the compiled files before it."""
+
+    _sources: tuple[str, ...]
+
+    def __init__(self, py_func: Callable[..., Any], py_file: str) -> None:
+        super().__init__(py_func, py_file)  # type: ignore[call-arg]
+        self._sources = tuple(_SOURCES)
+
+    def get_source_stamp(self) -> str:
+        return hashlib.sha256(b"".join(_file_hash(path) for path in self._sources)).hexdigest()
+
+
+class _InTree(_SourcesStamp, InTreeCacheLocator):
+    pass
+
+
+class _UserWide(_SourcesStamp, UserWideCacheLocator):
+    pass
+
+
+class _Impl(CompileResultCacheImpl):
+    _locator_classes = [_InTree, _UserWide]  # noqa: RUF012 (numba's class attribute)
+
+
+class _Cache(FunctionCache):
+    _impl_class = _Impl
+
+
+Function = TypeVar("Function", bound=Callable[..., Any])
+
+
+def compiled(function: Function) -> Function:
+    """Compile `function` to machine code (numba's nopython mode), cached on disk."""
+    source = inspect.getfile(function)
+    if source not in _SOURCES:
+        _SOURCES.append(source)
+    dispatcher = numba.njit(function)
+    dispatcher._cache = _Cache(function)
+    return dispatcher  # type: ignore[no-any-return]
 
 
 class Layout:

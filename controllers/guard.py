@@ -12,8 +12,9 @@ returns a typed `GuardResult`, in this order of precedence:
    would need q̇ and a gain, and would still push outward against a moving joint.
 3. Saturation: every torque is clipped to ± its torque limit.
 
-Arrays in robot joint order, shape (nq,). The common case (all finite, nothing clipped) creates no
-arrays (preallocated buffers) and returns the shared `GuardResult.OK` constant; about 5 µs here.
+Arrays in robot joint order, shape (nq,). The checks and the clip are one compiled function,
+`guard_torque`, which the player's compiled command calls too; the common case (all finite,
+nothing clipped) creates no arrays and returns the shared `GuardResult.OK` constant.
 """
 
 from __future__ import annotations
@@ -25,6 +26,53 @@ from enum import Enum
 from typing import ClassVar
 
 import numpy as np
+
+from controllers.compiled import compiled
+
+
+GUARD_OK = 0
+"""`guard_torque`: the torque passed unchanged."""
+GUARD_CLIPPED = 1
+"""`guard_torque`: at least one torque was clipped (a joint limit or saturation)."""
+GUARD_NON_FINITE = 2
+"""`guard_torque`: a NaN/inf was found; `out` is untouched."""
+
+
+@compiled
+def _finite(values: np.ndarray) -> bool:
+    for value in values:
+        if not math.isfinite(value):
+            return False
+    return True
+
+
+@compiled
+def guard_torque(
+    q_desired_rad: np.ndarray,
+    q_rad: np.ndarray,
+    qd_rad_s: np.ndarray | None,
+    torque_Nm: np.ndarray,
+    lower_rad: np.ndarray,
+    upper_rad: np.ndarray,
+    torque_limit_Nm: np.ndarray,
+    out: np.ndarray,
+) -> int:
+    """The guard's checks and clip (module doc) into `out` (may be `torque_Nm`): GUARD_OK,
+    GUARD_CLIPPED, or GUARD_NON_FINITE (then `out` is not written)."""
+    if not (_finite(q_desired_rad) and _finite(q_rad) and _finite(torque_Nm)):
+        return GUARD_NON_FINITE
+    if qd_rad_s is not None and not _finite(qd_rad_s):
+        return GUARD_NON_FINITE
+    changed = False
+    for i in range(torque_Nm.size):
+        # allowed: [−limit, limit], with the outward half removed beyond a position limit
+        high = torque_limit_Nm[i] if q_rad[i] <= upper_rad[i] else 0.0
+        low = -torque_limit_Nm[i] if q_rad[i] >= lower_rad[i] else 0.0
+        value = torque_Nm[i]
+        clipped = max(min(value, high), low)
+        changed = changed or clipped != value
+        out[i] = clipped
+    return GUARD_CLIPPED if changed else GUARD_OK
 
 
 class Signal(Enum):
@@ -96,20 +144,7 @@ class SafetyGuard:
         self.lower_rad = np.array(lower_rad, dtype=float)
         self.upper_rad = np.array(upper_rad, dtype=float)
         self.torque_limit_Nm = np.array(torque_limit_Nm, dtype=float)
-        n = len(self.joint_names)
-        self._negative_torque_limit_Nm = -self.torque_limit_Nm
-        self._zeros = np.zeros(n)
-        self._max_Nm = np.zeros(n)
-        self._min_Nm = np.zeros(n)
-        self._inside_upper = np.zeros(n, dtype=bool)
-        self._inside_lower = np.zeros(n, dtype=bool)
-        self._clipped_Nm = np.zeros(n)
-        self._changed = np.zeros(n, dtype=bool)
-
-    def _all_finite(self, values: np.ndarray) -> bool:
-        # 0·x is 0 for every finite x and NaN for NaN/±inf, and a sum of zeros cannot overflow.
-        # np.vdot, unlike np.dot, raises no RuntimeWarning on the NaN (a test checks it).
-        return not math.isnan(np.vdot(values, self._zeros))
+        self._clipped_Nm = np.zeros(len(self.joint_names))
 
     def find_non_finite(
         self,
@@ -153,37 +188,29 @@ class SafetyGuard:
 
         q_d, q [rad], τ [N·m] and optionally q̇ [rad/s]: arrays of shape (nq,) in robot order.
         """
-        if not (
-            self._all_finite(q_desired_rad)
-            and self._all_finite(q_rad)
-            and (qd_rad_s is None or self._all_finite(qd_rad_s))
-        ):
-            return self._non_finite(q_desired_rad, q_rad, torque_Nm, qd_rad_s, out)
-        # Allowed torque interval per joint: [−limit, limit], with the outward half removed for a
-        # joint beyond a position limit; clip into a scratch buffer (`out` may be `torque_Nm`).
         clipped = self._clipped_Nm
-        np.less_equal(q_rad, self.upper_rad, out=self._inside_upper)
-        np.multiply(self.torque_limit_Nm, self._inside_upper, out=self._max_Nm)
-        np.greater_equal(q_rad, self.lower_rad, out=self._inside_lower)
-        np.multiply(self._negative_torque_limit_Nm, self._inside_lower, out=self._min_Nm)
-        np.minimum(torque_Nm, self._max_Nm, out=clipped)
-        np.maximum(clipped, self._min_Nm, out=clipped)
-        changed = np.not_equal(torque_Nm, clipped, out=self._changed)
-        if not np.vdot(changed, changed):  # any() on bools, cheaper than ndarray.any
+        status = guard_torque(
+            q_desired_rad,
+            q_rad,
+            qd_rad_s,
+            torque_Nm,
+            self.lower_rad,
+            self.upper_rad,
+            self.torque_limit_Nm,
+            clipped,
+        )
+        if status == GUARD_NON_FINITE:
+            return self._non_finite(q_desired_rad, q_rad, torque_Nm, qd_rad_s, out)
+        if status == GUARD_OK:
             out[:] = clipped
             return GuardResult.OK
-        # A NaN/inf torque always shows up as changed by the clip: check it only here.
-        if not self._all_finite(torque_Nm):
-            return self._non_finite(q_desired_rad, q_rad, torque_Nm, qd_rad_s, out)
         # Outward torque on a joint beyond its limit is "limited"; any other clip is saturation.
-        # Few joints change: a loop over them is faster than seven array expressions (~4 µs).
         limited: list[int] = []
         saturated: list[int] = []
-        inside_upper, inside_lower = self._inside_upper, self._inside_lower
-        for i in np.flatnonzero(changed).tolist():
+        for i in np.flatnonzero(torque_Nm != clipped).tolist():
             value = torque_Nm[i]
-            outward = (value > 0.0 and not inside_upper[i]) or (value < 0.0 and not inside_lower[i])
+            outward = (value > 0.0 and q_rad[i] > self.upper_rad[i]) or (value < 0.0 and q_rad[i] < self.lower_rad[i])
             (limited if outward else saturated).append(i)
         out[:] = clipped
-        status = GuardStatus.JOINT_LIMIT if limited else GuardStatus.SATURATED
-        return GuardResult(status, limited_joints=tuple(limited), saturated_joints=tuple(saturated))
+        status_ = GuardStatus.JOINT_LIMIT if limited else GuardStatus.SATURATED
+        return GuardResult(status_, limited_joints=tuple(limited), saturated_joints=tuple(saturated))

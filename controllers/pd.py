@@ -8,7 +8,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from controllers.compiled import compiled
 
+
+@compiled
 def pd_torque(
     q_desired_rad: np.ndarray,
     qd_desired_rad_s: np.ndarray,
@@ -20,12 +23,10 @@ def pd_torque(
 ) -> np.ndarray:
     """PD torque per joint [N·m]; all arguments are arrays in the same joint order.
 
-    `out` (shape (nq,)) receives the result in place: the control tick allocates nothing but the
-    velocity-error temporary.
+    `out` (shape (nq,)) receives the result in place (compiled: the control tick allocates nothing).
     """
-    if out is None:
-        out = np.empty_like(q_rad, dtype=float)
-    np.subtract(q_desired_rad, q_rad, out=out)
-    out *= kp_Nm_per_rad
-    out += kd_Nms_per_rad * (qd_desired_rad_s - qd_rad_s)
-    return out
+    result = np.empty(q_rad.size) if out is None else out
+    for i in range(q_rad.size):
+        result[i] = (q_desired_rad[i] - q_rad[i]) * kp_Nm_per_rad[i]
+        result[i] += kd_Nms_per_rad[i] * (qd_desired_rad_s[i] - qd_rad_s[i])
+    return result

@@ -9,15 +9,18 @@ that its figures (distance, heading, tracking, torque peaks, slip) and recording
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from controllers.guard import GuardStatus
+from controllers.compiled import Layout, compiled
+from controllers.guard import GUARD_NON_FINITE, guard_torque
 from controllers.pd import pd_torque
 from runtime.backend import Backend, CommandMode, JointCommand, RobotState
+from runtime.balance import loop as balance_loop
 from runtime.balance.loop import BalanceLoop
 from runtime.joint_control import GravitySource, feedforward_column, gravity_compensation, safety_guard
 from runtime.maths.profile import cosine_profile
@@ -185,22 +188,132 @@ class PlaybackResult:
         return self.duration_s / self.wall_time_s
 
 
+ROWS = Layout()
+"""Rows of the tick's per-joint buffer (robot joint order)."""
+TORQUE = ROWS.add()
+"""The torque to send [N·m]."""
+PD = ROWS.add()
+FEEDFORWARD = ROWS.add()
+"""The feed-forward used: the table's, or the online one (written before the call), as the balance
+loop corrected it [N·m]."""
+TARGET = ROWS.add()
+"""The row's q_d as the balance loop corrected it [rad]."""
+KP = ROWS.add()
+KD = ROWS.add()
+LOWER = ROWS.add()
+UPPER = ROWS.add()
+LIMIT = ROWS.add()
+SETTINGS = ROWS.add()
+"""Not per joint: the fall tilt [rad] and the feed-forward's source in its first entries."""
+FALL_TILT = 0
+SOURCE = 1
+SOURCE_TABLE, SOURCE_OFF, SOURCE_GIVEN = 0.0, 1.0, 2.0
+
+SENT = 0
+"""The command's outcome (`command`'s answer modulo 4): torque to send, or why not."""
+NON_FINITE = 1
+FALL = 2
+BALANCE_FAULT = 4
+"""`command`'s answer is the outcome plus this times the balance loop's fault code."""
+
+
 @dataclass(frozen=True)
 class _Buffers:
-    """The tick's preallocated arrays [N·m], robot joint order."""
+    """The tick's preallocated arrays, robot joint order: `rows` (ROWS) and views of them."""
 
+    rows: np.ndarray
     torque: np.ndarray
     pd: np.ndarray
-    zero: np.ndarray
-    online: np.ndarray
-    target: np.ndarray
-    """The row's q_d as the balance loop corrected it [rad]."""
     feedforward: np.ndarray
-    """The row's feed-forward as the balance loop corrected it [N·m]."""
+    zero: np.ndarray
 
     @classmethod
     def of(cls, nq: int) -> _Buffers:
-        return cls(*(np.zeros(nq) for _ in range(6)))
+        rows = np.zeros((ROWS.size, nq))
+        return cls(rows, rows[TORQUE], rows[PD], rows[FEEDFORWARD], np.zeros(nq))
+
+
+@compiled
+def _feedforward(rows: np.ndarray, reference_q_rad: np.ndarray, reference_tau_Nm: np.ndarray, k: int) -> None:
+    """The row's q_d and feed-forward into TARGET and FEEDFORWARD."""
+    if k >= reference_q_rad.shape[0]:
+        raise IndexError("command beyond the reference")
+    rows[TARGET, :] = reference_q_rad[k]
+    source = rows[SETTINGS, SOURCE]
+    if source == SOURCE_TABLE:
+        rows[FEEDFORWARD, :] = reference_tau_Nm[k]
+    elif source == SOURCE_OFF:
+        rows[FEEDFORWARD, :] = 0.0
+
+
+@compiled
+def _torque(
+    rows: np.ndarray,
+    qd_d: np.ndarray,
+    q_rad: np.ndarray,
+    qd_rad_s: np.ndarray,
+    quat_wxyz: np.ndarray,
+    kp: np.ndarray,
+    kd: np.ndarray,
+) -> int:
+    """PD + feed-forward into TORQUE, guarded; SENT, NON_FINITE or FALL (torso tilted beyond the
+    fall tilt)."""
+    pd_torque(rows[TARGET], qd_d, q_rad, qd_rad_s, kp, kd, rows[PD])
+    torque = rows[TORQUE]
+    for i in range(torque.size):
+        torque[i] = rows[PD, i] + rows[FEEDFORWARD, i]
+    status = guard_torque(rows[TARGET], q_rad, qd_rad_s, torque, rows[LOWER], rows[UPPER], rows[LIMIT], torque)
+    if status == GUARD_NON_FINITE:
+        return NON_FINITE
+    x, y = quat_wxyz[1], quat_wxyz[2]
+    if math.acos(min(max(1.0 - 2.0 * (x * x + y * y), -1.0), 1.0)) > rows[SETTINGS, FALL_TILT]:
+        return FALL
+    return SENT
+
+
+@compiled
+def command(
+    rows: np.ndarray,
+    reference_q_rad: np.ndarray,
+    reference_qd_rad_s: np.ndarray,
+    reference_tau_Nm: np.ndarray,
+    k: int,
+    q_rad: np.ndarray,
+    qd_rad_s: np.ndarray,
+    quat_wxyz: np.ndarray,
+) -> int:
+    """Eq. (11) for row k, open loop: the torque into TORQUE; SENT, NON_FINITE or FALL."""
+    _feedforward(rows, reference_q_rad, reference_tau_Nm, k)
+    return _torque(rows, reference_qd_rad_s[k], q_rad, qd_rad_s, quat_wxyz, rows[KP], rows[KD])
+
+
+@compiled
+def command_balanced(
+    rows: np.ndarray,
+    reference_q_rad: np.ndarray,
+    reference_qd_rad_s: np.ndarray,
+    reference_tau_Nm: np.ndarray,
+    k: int,
+    q_rad: np.ndarray,
+    qd_rad_s: np.ndarray,
+    quat_wxyz: np.ndarray,
+    gyro_rad_s: np.ndarray,
+    accel_m_s2: np.ndarray,
+    force_N: np.ndarray,
+    work: np.ndarray,
+    joints: np.ndarray,
+    tree: np.ndarray,
+    plan: np.ndarray,
+) -> int:
+    """Eq. (11) for row k with the balance loop's corrections and gains (`runtime.balance.loop.tick`
+    on its buffers); the outcome plus BALANCE_FAULT times the loop's fault code."""
+    _feedforward(rows, reference_q_rad, reference_tau_Nm, k)
+    qd_d = reference_qd_rad_s[k]
+    fault = balance_loop.tick(
+        work, joints, tree, plan, k, q_rad, qd_rad_s, gyro_rad_s, accel_m_s2, force_N, rows[TARGET], qd_d, rows[FEEDFORWARD]
+    )
+    kp, kd = joints[balance_loop.KP], joints[balance_loop.KD]
+    return _torque(rows, qd_d, q_rad, qd_rad_s, quat_wxyz, kp, kd) + BALANCE_FAULT * fault
 
 
 class Player:
@@ -258,7 +371,7 @@ class Player:
             else min(len(reference.q_rad), round(duration_s / period))
         )
         log = RunLog.empty(n, self.robot.nq)
-        buffers = _Buffers.of(self.robot.nq)
+        buffers = self._buffers()
         supervisor = self.supervisor
         last: RobotState = state
         missed = 0
@@ -318,39 +431,90 @@ class Player:
             reference = reference.with_joint_moves(joint_targets_rad, state.q_rad, period, JOINT_MOVE_S)
         return state, reference
 
+    def _buffers(self) -> _Buffers:
+        """The tick's buffers with this run's gains, limits, fall tilt and feed-forward source."""
+        buffers = _Buffers.of(self.robot.nq)
+        rows, limits = buffers.rows, self.robot.limits
+        rows[KP], rows[KD] = self.kp, self.kd
+        rows[LOWER], rows[UPPER], rows[LIMIT] = limits.lower_rad, limits.upper_rad, limits.torque_Nm
+        rows[SETTINGS, FALL_TILT] = self.fall_tilt_rad
+        rows[SETTINGS, SOURCE] = (
+            SOURCE_OFF
+            if self.gravity is GravitySource.OFF
+            else SOURCE_GIVEN
+            if self.gravity_compensation is not None
+            else SOURCE_TABLE
+        )
+        return buffers
+
     def _command(
         self, reference: Reference, k: int, last: RobotState, now: float, buffers: _Buffers
     ) -> tuple[CommandMode, np.ndarray]:
         """Eq. (11) for row k into `buffers.torque`: PD (eq. 12) plus the feed-forward (the table's
-        inverse dynamics, or τ_g of eq. 13), guarded; a fault trips the supervisor. Returns the mode
+        inverse dynamics, or τ_g of eq. 13), guarded, with the balance loop's corrections: one
+        compiled call (`command`, `command_balanced`); a fault trips the supervisor. Returns the mode
         to send and the feed-forward used [N·m]."""
-        supervisor = self.supervisor
-        gravity = buffers.zero if self.gravity is GravitySource.OFF else reference.tau_feedforward_Nm[k]
-        if supervisor.damping:
+        if self.supervisor.damping:
+            gravity = buffers.zero if self.gravity is GravitySource.OFF else reference.tau_feedforward_Nm[k]
             return CommandMode.DAMPING, gravity
+        balance = self.balance
         try:
-            target, kp, kd = reference.q_rad[k], self.kp, self.kd
             if self.gravity_compensation is not None:
-                gravity = self.gravity_compensation.torque_Nm(target, out=buffers.online)
-            balance = self.balance
-            if balance is not None:
-                buffers.target[:] = target
-                buffers.feedforward[:] = gravity
-                balance.tick(k, last, buffers.target, reference.qd_rad_s[k], buffers.feedforward)
-                target, gravity, kp, kd = buffers.target, buffers.feedforward, balance.kp, balance.kd
-            pd_torque(target, reference.qd_rad_s[k], last.q_rad, last.qd_rad_s, kp, kd, out=buffers.pd)
-            torque = buffers.torque
-            np.add(buffers.pd, gravity, out=torque)
-            result = self.guard.apply(target, last.q_rad, torque, torque, last.qd_rad_s)
-            if result.status is GuardStatus.NON_FINITE:
-                supervisor.trip(SafetyState.NON_FINITE_COMMAND, now, str(result.non_finite[0]))
-            elif (tilt := tilt_of_quat_wxyz(last.quat_torso_to_world_wxyz)) > self.fall_tilt_rad:
-                supervisor.trip(SafetyState.FALL, now, f"torso tilt {np.degrees(tilt):.0f} deg")
+                self.gravity_compensation.torque_Nm(reference.q_rad[k], out=buffers.feedforward)
+            if balance is None:
+                code = command(
+                    buffers.rows,
+                    reference.q_rad,
+                    reference.qd_rad_s,
+                    reference.tau_feedforward_Nm,
+                    k,
+                    last.q_rad,
+                    last.qd_rad_s,
+                    last.quat_torso_to_world_wxyz,
+                )
             else:
-                return CommandMode.TORQUE, gravity
+                code = command_balanced(
+                    buffers.rows,
+                    reference.q_rad,
+                    reference.qd_rad_s,
+                    reference.tau_feedforward_Nm,
+                    k,
+                    last.q_rad,
+                    last.qd_rad_s,
+                    last.quat_torso_to_world_wxyz,
+                    last.gyro_rad_s,
+                    last.accel_m_s2,
+                    last.foot_force_N,
+                    balance.work,
+                    balance.joints,
+                    balance.tree,
+                    balance.rows,
+                )
         except Exception as error:  # any controller fault ends in damping this cycle
-            supervisor.trip(SafetyState.CONTROLLER_ERROR, now, f"{type(error).__name__}: {error}")
-        return CommandMode.DAMPING, gravity
+            self.supervisor.trip(SafetyState.CONTROLLER_ERROR, now, f"{type(error).__name__}: {error}")
+            return CommandMode.DAMPING, buffers.feedforward
+        if code == SENT:
+            return CommandMode.TORQUE, buffers.feedforward
+        return self._fault(code, last, now, buffers), buffers.feedforward
+
+    def _fault(self, code: int, last: RobotState, now: float, buffers: _Buffers) -> CommandMode:
+        """What `command`'s answer `code` says besides SENT: a balance fault's warning latched, a
+        non-finite command or a fall tripping the supervisor."""
+        if code >= BALANCE_FAULT and self.balance is not None:
+            self.balance.note_fault(code // BALANCE_FAULT, last)
+        outcome = code % BALANCE_FAULT
+        rows = buffers.rows
+        if outcome == NON_FINITE:
+            target = rows[TARGET]
+            found = self.guard.find_non_finite(target, last.q_rad, buffers.torque, last.qd_rad_s)
+            buffers.torque[:] = 0.0
+            self.supervisor.trip(SafetyState.NON_FINITE_COMMAND, now, str(found[0]))
+        elif outcome == FALL:
+            tilt = tilt_of_quat_wxyz(last.quat_torso_to_world_wxyz)
+            self.supervisor.trip(SafetyState.FALL, now, f"torso tilt {np.degrees(tilt):.0f} deg")
+        else:
+            return CommandMode.TORQUE
+        return CommandMode.DAMPING
 
     def _result(
         self, reference: Reference, log: RunLog, n: int, period: float, wall: float, last: RobotState

@@ -14,6 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from controllers.compiled import Layout, compiled
+
 MIN_FOOT_FORCE_N = 5.0
 """Below this total normal force of both feet the measured ZMP is undefined (None) [N]."""
 
@@ -61,27 +63,120 @@ def zmp_of_feet(
     return np.array([x / total, y / total])
 
 
+CONTACTS = Layout()
+"""The contact detector's block."""
+IN_CONTACT = CONTACTS.add(2)
+"""Each foot's contact (0 or 1)."""
+ON_N = CONTACTS.add()
+OFF_N = CONTACTS.add()
+
+
+@compiled
+def update_contact(block: np.ndarray, side: int, force_N: float) -> bool:
+    """New contact state of foot `side` (0 left, 1 right) given its total normal force [N]:
+    on above ON_N, off below OFF_N."""
+    if block[IN_CONTACT + side] > 0.0:
+        if force_N < block[OFF_N]:
+            block[IN_CONTACT + side] = 0.0
+    elif force_N > block[ON_N]:
+        block[IN_CONTACT + side] = 1.0
+    return block[IN_CONTACT + side] > 0.0
+
+
 class ContactDetector:
     """Foot contact with hysteresis: on above `on_N`, off below `off_N` (total normal force [N])."""
 
-    def __init__(self, on_N: float, off_N: float):
+    def __init__(self, on_N: float, off_N: float, block: np.ndarray | None = None):
+        """`block` (CONTACTS.size,): where the state lives (the balance loop's buffer); else its own."""
         if not 0.0 <= off_N < on_N:
             raise ValueError(f"contact thresholds: expected 0 <= off_N < on_N, found {off_N}, {on_N}")
-        self.on_N = on_N
-        self.off_N = off_N
-        self.in_contact = [True, True]
+        self.block = np.zeros(CONTACTS.size) if block is None else block
+        self.block[ON_N], self.block[OFF_N] = on_N, off_N
+        self.in_contact = self.block[IN_CONTACT : IN_CONTACT + 2]
+        self.reset()
 
     def reset(self) -> None:
-        self.in_contact[0] = self.in_contact[1] = True
+        self.in_contact[:] = 1.0
 
     def update(self, side: int, force_N: float) -> bool:
         """New contact state of foot `side` (0 left, 1 right) given its total normal force [N]."""
-        if self.in_contact[side]:
-            if force_N < self.off_N:
-                self.in_contact[side] = False
-        elif force_N > self.on_N:
-            self.in_contact[side] = True
-        return self.in_contact[side]
+        return bool(update_contact(self.block, side, force_N))
+
+
+ATTITUDE = Layout()
+"""The attitude estimator's block."""
+QUAT = ATTITUDE.add(4)
+"""Torso → world, wxyz."""
+BIAS = ATTITUDE.add(3)
+"""The negated gyro bias estimate, −b [rad/s]."""
+KP = ATTITUDE.add()
+KI = ATTITUDE.add()
+ACCEL_GATE = ATTITUDE.add()
+GRAVITY = ATTITUDE.add()
+
+
+@compiled
+def update_attitude(
+    block: np.ndarray,
+    gyro_rad_s: np.ndarray,
+    accel_m_s2: np.ndarray,
+    dt_s: float,
+    px: float,
+    py: float,
+    pz: float,
+) -> None:
+    """One step of the filter (`AttitudeEstimator.update`); (px, py, pz) the expected acceleration
+    in the world [m/s²]."""
+    gx, gy, gz = gyro_rad_s[0], gyro_rad_s[1], gyro_rad_s[2]
+    w, x, y, z = block[QUAT], block[QUAT + 1], block[QUAT + 2], block[QUAT + 3]
+    # a_measured − Rᵀ a_expected (R: torso → world)
+    ax = accel_m_s2[0] - (
+        (1.0 - 2.0 * (y * y + z * z)) * px + 2.0 * (x * y + w * z) * py + 2.0 * (x * z - w * y) * pz
+    )
+    ay = accel_m_s2[1] - (
+        2.0 * (x * y - w * z) * px + (1.0 - 2.0 * (x * x + z * z)) * py + 2.0 * (y * z + w * x) * pz
+    )
+    az = accel_m_s2[2] - (
+        2.0 * (x * z + w * y) * px + 2.0 * (y * z - w * x) * py + (1.0 - 2.0 * (x * x + y * y)) * pz
+    )
+    norm = math.sqrt(ax * ax + ay * ay + az * az)
+    ex = ey = ez = 0.0
+    gravity = block[GRAVITY]
+    if abs(norm - gravity) < block[ACCEL_GATE] * gravity:
+        ax, ay, az = ax / norm, ay / norm, az / norm
+        vx = 2.0 * (x * z - w * y)  # third row of R: the world's up in the torso frame
+        vy = 2.0 * (y * z + w * x)
+        vz = 1.0 - 2.0 * (x * x + y * y)
+        ex, ey, ez = ay * vz - az * vy, az * vx - ax * vz, ax * vy - ay * vx
+        ki = block[KI]
+        block[BIAS] += ki * ex * dt_s
+        block[BIAS + 1] += ki * ey * dt_s
+        block[BIAS + 2] += ki * ez * dt_s
+    kp = block[KP]
+    ox = gx + block[BIAS] + kp * ex
+    oy = gy + block[BIAS + 1] + kp * ey
+    oz = gz + block[BIAS + 2] + kp * ez
+    h = 0.5 * dt_s
+    w, x, y, z = (
+        w - h * (x * ox + y * oy + z * oz),
+        x + h * (w * ox + y * oz - z * oy),
+        y + h * (w * oy - x * oz + z * ox),
+        z + h * (w * oz + x * oy - y * ox),
+    )
+    n = 1.0 / math.sqrt(w * w + x * x + y * y + z * z)
+    block[QUAT], block[QUAT + 1], block[QUAT + 2], block[QUAT + 3] = w * n, x * n, y * n, z * n
+
+
+@compiled
+def roll_rad(block: np.ndarray) -> float:
+    w, x, y, z = block[QUAT], block[QUAT + 1], block[QUAT + 2], block[QUAT + 3]
+    return math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+
+
+@compiled
+def pitch_rad(block: np.ndarray) -> float:
+    w, x, y, z = block[QUAT], block[QUAT + 1], block[QUAT + 2], block[QUAT + 3]
+    return math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
 
 
 class AttitudeEstimator:
@@ -97,24 +192,28 @@ class AttitudeEstimator:
     accelerations small against g on average (a statically stable gait). Yaw is gyro integration
     only (the accelerometer cannot see it); the stabilizer uses roll and pitch.
 
-    The quaternion is torso → world, wxyz; `roll_rad`, `pitch_rad` are the ZYX Euler angles."""
+    The quaternion is torso → world, wxyz; `roll_rad`, `pitch_rad` are the ZYX Euler angles. The
+    state lives in an `ATTITUDE` block (the balance loop's buffer, or its own)."""
 
     def __init__(
-        self, kp_rad_s: float, ki_rad_s2: float, accel_gate: float = 0.2, gravity_m_s2: float = 9.81
+        self,
+        kp_rad_s: float,
+        ki_rad_s2: float,
+        accel_gate: float = 0.2,
+        gravity_m_s2: float = 9.81,
+        block: np.ndarray | None = None,
     ):
-        self.kp = kp_rad_s
-        self.ki = ki_rad_s2
-        self.accel_gate = accel_gate
-        self.gravity = gravity_m_s2
-        self.w, self.x, self.y, self.z = 1.0, 0.0, 0.0, 0.0
-        self.bx = self.by = self.bz = 0.0
+        self.block = np.zeros(ATTITUDE.size) if block is None else block
+        self.block[KP], self.block[KI] = kp_rad_s, ki_rad_s2
+        self.block[ACCEL_GATE], self.block[GRAVITY] = accel_gate, gravity_m_s2
+        self.block[QUAT] = 1.0
 
     def reset(self, quat_wxyz: np.ndarray) -> None:
         """Start from attitude `quat_wxyz` (e.g. the standing posture's) with zero bias."""
         w, x, y, z = (float(v) for v in quat_wxyz)
         n = math.sqrt(w * w + x * x + y * y + z * z)
-        self.w, self.x, self.y, self.z = w / n, x / n, y / n, z / n
-        self.bx = self.by = self.bz = 0.0
+        self.block[QUAT : QUAT + 4] = (w / n, x / n, y / n, z / n)
+        self.block[BIAS : BIAS + 3] = 0.0
 
     def update(
         self,
@@ -128,53 +227,19 @@ class AttitudeEstimator:
         `expected_accel_in_world_m_s2` is the body's planned linear acceleration (the table's CoM
         acceleration): it is taken out of the accelerometer before the gravity correction, so that
         the sway of a walk is not read as tilt."""
-        gx, gy, gz = float(gyro_rad_s[0]), float(gyro_rad_s[1]), float(gyro_rad_s[2])
-        w, x, y, z = self.w, self.x, self.y, self.z
         px, py, pz = expected_accel_in_world_m_s2
-        # a_measured − Rᵀ a_expected (R: torso → world)
-        ax = float(accel_m_s2[0]) - (
-            (1.0 - 2.0 * (y * y + z * z)) * px + 2.0 * (x * y + w * z) * py + 2.0 * (x * z - w * y) * pz
+        update_attitude(
+            self.block, np.asarray(gyro_rad_s, float), np.asarray(accel_m_s2, float), dt_s, px, py, pz
         )
-        ay = float(accel_m_s2[1]) - (
-            2.0 * (x * y - w * z) * px + (1.0 - 2.0 * (x * x + z * z)) * py + 2.0 * (y * z + w * x) * pz
-        )
-        az = float(accel_m_s2[2]) - (
-            2.0 * (x * z + w * y) * px + 2.0 * (y * z - w * x) * py + (1.0 - 2.0 * (x * x + y * y)) * pz
-        )
-        norm = math.sqrt(ax * ax + ay * ay + az * az)
-        ex = ey = ez = 0.0
-        if abs(norm - self.gravity) < self.accel_gate * self.gravity:
-            ax, ay, az = ax / norm, ay / norm, az / norm
-            vx = 2.0 * (x * z - w * y)  # third row of R: the world's up in the torso frame
-            vy = 2.0 * (y * z + w * x)
-            vz = 1.0 - 2.0 * (x * x + y * y)
-            ex, ey, ez = ay * vz - az * vy, az * vx - ax * vz, ax * vy - ay * vx
-            self.bx += self.ki * ex * dt_s  # the negated bias estimate, −b
-            self.by += self.ki * ey * dt_s
-            self.bz += self.ki * ez * dt_s
-        ox = gx + self.bx + self.kp * ex
-        oy = gy + self.by + self.kp * ey
-        oz = gz + self.bz + self.kp * ez
-        h = 0.5 * dt_s
-        w, x, y, z = (
-            w - h * (x * ox + y * oy + z * oz),
-            x + h * (w * ox + y * oz - z * oy),
-            y + h * (w * oy - x * oz + z * ox),
-            z + h * (w * oz + x * oy - y * ox),
-        )
-        n = 1.0 / math.sqrt(w * w + x * x + y * y + z * z)
-        self.w, self.x, self.y, self.z = w * n, x * n, y * n, z * n
 
     @property
     def quat_wxyz(self) -> np.ndarray:
-        return np.array([self.w, self.x, self.y, self.z])
+        return self.block[QUAT : QUAT + 4].copy()
 
     @property
     def roll_rad(self) -> float:
-        w, x, y, z = self.w, self.x, self.y, self.z
-        return math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+        return float(roll_rad(self.block))
 
     @property
     def pitch_rad(self) -> float:
-        w, x, y, z = self.w, self.x, self.y, self.z
-        return math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
+        return float(pitch_rad(self.block))

@@ -11,6 +11,12 @@ joints' Coulomb friction along the planned motion; the table's feed-forward has 
 While it runs, the leg joints play with compliant gains, kp = I ω², kd = 2 ζ I ω with I = 1/(M⁻¹)_ii
 of the leg hanging from the torso (`compliant_gains`): low enough that the loop stays stable with
 several milliseconds of delay, which needs the inverse-dynamics feed-forward of the table.
+
+A period is one compiled call (`tick`) on the loop's preallocated buffers: `work` (a block per part:
+the stabilizer's gains, state and inputs, the attitude estimator, the contact detector, the stuck
+sensor counters, the measured and planned kinematics, the loop's own fields), `joints` (per-joint
+rows: gains, friction, corrections), the kinematic `tree` and the packed plan. Python runs only
+when a fault is found, to word its warning.
 """
 
 from __future__ import annotations
@@ -20,12 +26,18 @@ import math
 import numpy as np
 import pinocchio as pin
 
-from controllers.stabilizer import PlanRow, Stabilizer, StabilizerGains
+from controllers import stabilizer as law
+from controllers.compiled import Layout, compiled
+from controllers.stabilizer import GAINS, MEASURED, ROW, STATE, StabilizerGains
 from runtime.backend import RobotState
-from runtime.balance.estimation import AttitudeEstimator, ContactDetector
-from runtime.balance.kinematics import MeasuredKinematics, rotation_of_tilt
+from runtime.balance import kinematics as kin
+from runtime.balance.estimation import ATTITUDE, CONTACTS, AttitudeEstimator, ContactDetector, update_attitude
+from runtime.balance.estimation import pitch_rad as estimated_pitch_rad
+from runtime.balance.estimation import roll_rad as estimated_roll_rad
+from runtime.balance.estimation import update_contact
+from runtime.balance.kinematics import KINEMATICS, kinematic_tree, measure, planned_sole_poses
 from runtime.balance.plan import BalancePlan
-from runtime.balance.stuck_sensors import StuckSensors
+from runtime.balance.stuck_sensors import STUCK, StuckSensors, check_stuck, stuck_message
 from runtime.errors import ConfigurationError, InputError
 from runtime.joint_control import GravitySource
 from runtime.robot.model import Robot
@@ -39,6 +51,58 @@ SWING_FADE_S = 0.3
 """Time over which it fades out after touchdown [s]."""
 FRICTION_SPEED_RAD_S = 0.05
 """Planned joint speed at which the Coulomb friction feed-forward reaches 76 % (tanh(1)) [rad/s]."""
+
+LOOP = Layout()
+"""The loop's own block."""
+TILT = LOOP.add(3, 3)
+"""Ry(pitch) Rx(roll) of the estimated attitude."""
+SWING_TWIST = LOOP.add(2, 6)
+"""Each foot's last correction keeping it where planned relative to the stance sole."""
+SWING_HOLD = LOOP.add(2)
+TWIST = LOOP.add(6)
+SOLVE = LOOP.add(6, 7)
+"""Scratch of the 6×6 solves."""
+FADE = LOOP.add()
+"""Share of the corrections (and of the compliant gains) applied, 1 → 0 after a fault."""
+FAULTED = LOOP.add()
+PERIOD = LOOP.add()
+FAULT_FADE = LOOP.add()
+MAX_FORCE = LOOP.add()
+MAX_RATE = LOOP.add()
+LEG = LOOP.add(2, 6)
+"""Robot joint index of each leg joint, hip yaw to ankle roll."""
+ANKLE = LOOP.add(2, 2)
+"""Robot joint index of each ankle's pitch and roll joint."""
+
+WORK = Layout()
+"""The loop's buffer: one block per part."""
+GAINS_AT, GAINS_END = WORK.add(GAINS.size), WORK.size
+STATE_AT, STATE_END = WORK.add(STATE.size), WORK.size
+MEASURED_AT, MEASURED_END = WORK.add(MEASURED.size), WORK.size
+ATTITUDE_AT, ATTITUDE_END = WORK.add(ATTITUDE.size), WORK.size
+CONTACTS_AT, CONTACTS_END = WORK.add(CONTACTS.size), WORK.size
+STUCK_AT, STUCK_END = WORK.add(STUCK.size), WORK.size
+KINEMATICS_AT, KINEMATICS_END = WORK.add(KINEMATICS.size), WORK.size
+PLANNED_AT, PLANNED_END = WORK.add(KINEMATICS.size), WORK.size
+LOOP_AT, LOOP_END = WORK.add(LOOP.size), WORK.size
+
+JOINT_ROWS = Layout()
+"""Rows of the per-joint array (robot joint order)."""
+KP = JOINT_ROWS.add()
+KD = JOINT_ROWS.add()
+COMPLIANT_KP = JOINT_ROWS.add()
+COMPLIANT_KD = JOINT_ROWS.add()
+STIFF_KP = JOINT_ROWS.add()
+STIFF_KD = JOINT_ROWS.add()
+FRICTION = JOINT_ROWS.add()
+DELTA_Q = JOINT_ROWS.add()
+"""The last corrections of q_d [rad]."""
+DELTA_TAU = JOINT_ROWS.add()
+"""The last corrections of the feed-forward [N·m]."""
+
+RANGE_FAULT = 1
+"""`tick`'s answer for a reading out of range; STUCK_FAULT + i for stuck sensor i (`check_stuck`)."""
+STUCK_FAULT = 2
 
 
 def leg_inertia_kgm2(robot: Robot) -> np.ndarray:
@@ -85,48 +149,68 @@ _FROM_CONFIG = tuple(
 
 
 class BalanceLoop:
-    """Sensor checks, estimation and the stabilizer for one robot; `start` before each run."""
+    """Sensor checks, estimation and the stabilizer for one robot; `start` before each run, then the
+    player's compiled command runs `tick` on the buffers each period."""
 
     def __init__(self, robot: Robot, config: StabilizerConfig, period_s: float):
         self.robot = robot
         self.config = config
         self.period_s = period_s
-        self.stabilizer = Stabilizer(stabilizer_gains(robot, config), period_s)
-        self.estimator = AttitudeEstimator(config.attitude_kp_rad_s, config.attitude_ki_rad_s2)
-        self.contacts = ContactDetector(config.touchdown_force_N, config.liftoff_force_N)
-        self.stuck = StuckSensors(period_s, config.liftoff_force_N)
-        self.kinematics = MeasuredKinematics(robot)
-        self.planned_kinematics = MeasuredKinematics(robot)
-        self._swing_twist = np.zeros((2, 6))
-        """Each foot's last correction keeping it where planned relative to the stance sole."""
-        self._swing_hold = np.zeros(2)
-        self.compliant_kp, self.compliant_kd = compliant_gains(robot, config)
-        self.stiff_kp, self.stiff_kd = robot.kp_Nm_per_rad.copy(), robot.kd_Nms_per_rad.copy()
-        self.kp, self.kd = self.compliant_kp.copy(), self.compliant_kd.copy()
-        self._legs = [np.array([robot.joint_index(n) for n in robot.leg_joints(side)]) for side in SIDES]
-        self._ankles = [
-            (
-                robot.joint_index(robot.leg_joint(side, "ankle_pitch")),
-                robot.joint_index(robot.leg_joint(side, "ankle_roll")),
-            )
-            for side in SIDES
-        ]
-        self.delta_q_rad = np.zeros(robot.nq)
-        self.delta_tau_Nm = np.zeros(robot.nq)
+        self.gains = stabilizer_gains(robot, config)
+        work = np.zeros(WORK.size)
+        self.work = work
+        work[GAINS_AT:GAINS_END] = self.gains.block(period_s)
+        self.state = work[STATE_AT:STATE_END]
+        """The stabilizer's state (`controllers.stabilizer.STATE`)."""
+        self.estimator = AttitudeEstimator(
+            config.attitude_kp_rad_s, config.attitude_ki_rad_s2, block=work[ATTITUDE_AT:ATTITUDE_END]
+        )
+        self.contacts = ContactDetector(
+            config.touchdown_force_N, config.liftoff_force_N, block=work[CONTACTS_AT:CONTACTS_END]
+        )
+        self.stuck = StuckSensors(period_s, config.liftoff_force_N, block=work[STUCK_AT:STUCK_END])
+        self.tree, work[KINEMATICS_AT:KINEMATICS_END] = kinematic_tree(robot)
+        work[PLANNED_AT:PLANNED_END] = work[KINEMATICS_AT:KINEMATICS_END]
+        loop = work[LOOP_AT:LOOP_END]
+        loop[PERIOD], loop[FAULT_FADE] = period_s, config.fault_fade_s
+        loop[MAX_FORCE], loop[MAX_RATE] = config.max_sensor_force_N, config.max_tilt_rate_rad_s
+        for j, side in enumerate(SIDES):
+            loop[LEG + 6 * j : LEG + 6 * j + 6] = [robot.joint_index(n) for n in robot.leg_joints(side)]
+            loop[ANKLE + 2 * j] = robot.joint_index(robot.leg_joint(side, "ankle_pitch"))
+            loop[ANKLE + 2 * j + 1] = robot.joint_index(robot.leg_joint(side, "ankle_roll"))
+        self._loop = loop
+        joints = np.zeros((JOINT_ROWS.size, robot.nq))
+        self.joints = joints
+        joints[COMPLIANT_KP], joints[COMPLIANT_KD] = compliant_gains(robot, config)
+        joints[STIFF_KP], joints[STIFF_KD] = robot.kp_Nm_per_rad, robot.kd_Nms_per_rad
+        joints[FRICTION] = robot.friction_Nm
+        self.compliant_kp, self.compliant_kd = joints[COMPLIANT_KP], joints[COMPLIANT_KD]
+        self.stiff_kp, self.stiff_kd = joints[STIFF_KP], joints[STIFF_KD]
+        self.kp, self.kd = joints[KP], joints[KD]
+        """The gains the player's PD uses this period [N·m/rad], [N·m·s/rad]."""
+        self.delta_q_rad, self.delta_tau_Nm = joints[DELTA_Q], joints[DELTA_TAU]
         self.warnings: list[str] = []
         self.plan: BalancePlan | None = None
-        self.faulted = False
-        self.fade = 1.0
+        self.rows = np.zeros((0, ROW.size))
+        """The plan packed for `tick`, one `controllers.stabilizer.ROW` per reference row."""
+        self.start_kp()
+
+    def start_kp(self) -> None:
+        """The compliant gains, no correction, no fault."""
+        self.joints[KP], self.joints[KD] = self.compliant_kp, self.compliant_kd
+        self.delta_q_rad[:] = 0.0
+        self.delta_tau_Nm[:] = 0.0
+        self._loop[FAULTED], self._loop[FADE] = 0.0, 1.0
+
+    @property
+    def faulted(self) -> bool:
+        """A sensor fault turned the stabilizer off for the rest of the run."""
+        return bool(self._loop[FAULTED])
+
+    @property
+    def fade(self) -> float:
         """Share of the corrections (and of the compliant gains) applied, 1 → 0 after a fault."""
-        self._com = np.zeros((2, 3))
-        self._rate = np.zeros((2, 2))
-        self._yaw = np.zeros(2)
-        self._right_from_left = np.zeros(2)
-        self._force = np.zeros(2)
-        self._twist = np.zeros(6)
-        self._relative = np.zeros(3)
-        self._relative_rate = np.zeros(3)
-        self._table = 0
+        return float(self._loop[FADE])
 
     @classmethod
     def of(cls, robot: Robot) -> BalanceLoop:
@@ -146,176 +230,294 @@ class BalanceLoop:
         Raises `ConfigurationError` for a table without the inverse dynamics (`check_playable`)."""
         check_playable(self.robot, tables)
         self.plan = BalancePlan.of(tables, ramp_rows, self.period_s)
-        self.stabilizer.reset()
+        self.rows = self.plan.packed()
+        law.reset(self.state)
         self.estimator.reset(state.quat_torso_to_world_wxyz)
         self.contacts.reset()
         self.stuck.reset()
-        self.delta_q_rad[:] = 0.0
-        self.delta_tau_Nm[:] = 0.0
-        self._swing_twist[:] = 0.0
-        self._swing_hold[:] = 0.0
-        self.faulted = False
-        self.fade = 1.0
-        self.kp[:], self.kd[:] = self.compliant_kp, self.compliant_kd
+        self._loop[SWING_TWIST : SWING_HOLD + 2] = 0.0
+        self.start_kp()
 
-    def tick(self, k: int, state: RobotState, q_d: np.ndarray, qd_d: np.ndarray, tau_Nm: np.ndarray) -> None:
-        """Correct the row's `q_d` [rad] and feed-forward `tau_Nm` [N·m] (copies, robot order) in
-        place; `qd_d` is the row's q̇_d [rad/s] (for the joint friction feed-forward)."""
-        plan = self.plan
-        if plan is None:
-            raise RuntimeError("BalanceLoop.tick before start")
-        if not self.faulted:
-            problem = self._sensor_fault(state)
-            if problem is not None:
-                self.faulted = True
-                self.warnings.append(f"t = {state.time_s:.3f} s: {problem}; stabilizer off (open loop)")
-        if self.faulted:
-            self._fade_out(q_d, tau_Nm)
-            return
-        self._measure(plan, k, state)
-        row = plan.frame_yaw_rad[k] - (plan.frame_yaw_rad[k - 1] if k else 0.0)
-        if row != 0.0:
-            self.stabilizer.rotate_offsets(float(row))
-        stabilizer = self.stabilizer
-        stabilizer.update(
-            self._com,
-            self._rate,
-            self._yaw,
-            self._right_from_left,
-            self._force,
-            (self.contacts.in_contact[0], self.contacts.in_contact[1]),
-            _row(plan, k),
-        )
-        self._corrections(plan, k, q_d, qd_d)
-        q_d += self.delta_q_rad
-        tau_Nm += self.delta_tau_Nm
+    def note_fault(self, code: int, state: RobotState) -> None:
+        """Latch the warning of the fault `tick` answered with `code` (> 0) at `state`."""
+        if code == RANGE_FAULT:
+            problem = _range_fault(state, self.config)
+        else:
+            problem = stuck_message(self.stuck.block, code - STUCK_FAULT)
+        self.warnings.append(f"t = {state.time_s:.3f} s: {problem}; stabilizer off (open loop)")
 
-    def _measure(self, plan: BalancePlan, k: int, state: RobotState) -> None:
-        """Attitude, kinematics and forces of this period into the stabilizer's inputs."""
-        estimator = self.estimator
-        accel = plan.com_accel_in_world_m_s2[k]
-        estimator.update(
-            state.gyro_rad_s,
-            state.accel_m_s2,
-            self.period_s,
-            (float(accel[0]), float(accel[1]), float(accel[2])),
-        )
-        tilt = rotation_of_tilt(estimator.roll_rad, estimator.pitch_rad)
-        self.tilt = tilt
-        kin = self.kinematics
-        kin.update(state.q_rad, state.qd_rad_s)
-        wx, wy, wz = state.gyro_rad_s.tolist()
-        com, relative, rate = kin.position_com_in_base_m, self._relative, self._relative_rate
-        for j, leg in enumerate(kin.legs):
-            np.subtract(com, leg.position_sole_in_base_m, out=relative)
-            rx, ry, rz = relative.tolist()
-            vx, vy, vz = (kin.velocity_com_in_base_m_s - leg.velocity_sole_in_base_m_s).tolist()
-            # ω × r: the torso's rotation moves the CoM over the sole
-            rate[:] = (vx + wy * rz - wz * ry, vy + wz * rx - wx * rz, vz + wx * ry - wy * rx)
-            lx, ly, lz = (tilt @ relative).tolist()
-            ux, uy, _ = (tilt @ rate).tolist()
-            hx, hy = (tilt[:2] @ leg.rotation_sole_to_base[:, 0]).tolist()  # the sole's x axis, level
-            yaw = math.atan2(hy, hx)
-            c, s = math.cos(yaw), math.sin(yaw)
-            self._yaw[j] = yaw
-            self._com[j] = (c * lx + s * ly, -s * lx + c * ly, lz)
-            self._rate[j] = (c * ux + s * uy, -s * ux + c * uy)
-        self._right_from_left[:] = (
-            tilt @ (kin.legs[1].position_sole_in_base_m - kin.legs[0].position_sole_in_base_m)
-        )[:2]
-        forces = state.foot_force_N.tolist()
-        for j in range(2):
-            self._force[j] = forces[4 * j] + forces[4 * j + 1] + forces[4 * j + 2] + forces[4 * j + 3]
-            self.contacts.update(j, self._force[j])
 
-    def _corrections(self, plan: BalancePlan, k: int, q_d: np.ndarray, qd_d: np.ndarray) -> None:
-        """Each sole's offset through its leg's Jacobian into Δq; the ankle torques and the joint
-        friction along the planned motion into Δτ."""
-        stabilizer = self.stabilizer
-        robot = self.robot
-        np.tanh(qd_d / FRICTION_SPEED_RAD_S, out=self.delta_tau_Nm)
-        self.delta_tau_Nm *= robot.friction_Nm
-        turn = self._yaw[0] - float(plan.sole_yaw_rad[k, 0])
-        c, s = math.cos(turn), math.sin(turn)
-        twist = self._twist
-        self._swing_corrections(plan, k, q_d)
-        for j, leg in enumerate(self.kinematics.legs):
-            x, y, z = stabilizer.sole_offset_m[j]
-            level = np.array([c * x - s * y, s * x + c * y, z])
-            twist[:3] = self.tilt.T @ level
-            twist[3:] = 0.0
-            twist += self._swing_twist[j] * self._swing_hold[j]
-            self.delta_q_rad[self._legs[j]] = np.linalg.solve(leg.jacobian_sole_in_base, twist)
-            pitch, roll = self._ankles[j]
-            self.delta_tau_Nm[pitch] += stabilizer.ankle_torque_Nm[j, 0]
-            self.delta_tau_Nm[roll] += stabilizer.ankle_torque_Nm[j, 1]
+@compiled
+def tick(
+    work: np.ndarray,
+    joints: np.ndarray,
+    tree: np.ndarray,
+    plan: np.ndarray,
+    k: int,
+    q_rad: np.ndarray,
+    qd_rad_s: np.ndarray,
+    gyro_rad_s: np.ndarray,
+    accel_m_s2: np.ndarray,
+    force_N: np.ndarray,
+    q_d: np.ndarray,
+    qd_d: np.ndarray,
+    tau_Nm: np.ndarray,
+) -> int:
+    """One period: correct the row's `q_d` [rad] and feed-forward `tau_Nm` [N·m] (copies, robot
+    order) in place; `qd_d` is the row's q̇_d [rad/s] (for the joint friction feed-forward). Answers
+    0, or the code of a fault found this period (`RANGE_FAULT`, `STUCK_FAULT` + sensor)."""
+    if k >= plan.shape[0]:
+        raise IndexError("balance tick beyond the plan (BalanceLoop.start not called for this run?)")
+    loop = work[LOOP_AT:LOOP_END]
+    code = 0
+    if loop[FAULTED] <= 0.0:
+        code = sensor_fault(work, q_rad, gyro_rad_s, accel_m_s2, force_N)
+        if code:
+            loop[FAULTED] = 1.0
+    if loop[FAULTED] > 0.0:
+        fade_out(loop, joints, q_d, tau_Nm)
+        return code
+    measure_inputs(work, tree, plan, k, q_rad, qd_rad_s, gyro_rad_s, accel_m_s2, force_N)
+    state = work[STATE_AT:STATE_END]
+    turned = plan[k, law.PLAN_FRAME_YAW] - (plan[k - 1, law.PLAN_FRAME_YAW] if k else 0.0)
+    if turned != 0.0:
+        law.rotate_offsets(state, turned)
+    law.update(work[GAINS_AT:GAINS_END], state, work[MEASURED_AT:MEASURED_END], plan, k)
+    corrections(work, joints, tree, plan, k, q_d, qd_d)
+    q_d += joints[DELTA_Q]
+    tau_Nm += joints[DELTA_TAU]
+    return 0
 
-    def _swing_corrections(self, plan: BalancePlan, k: int, q_d: np.ndarray) -> None:
-        """A swinging foot's pose relative to the stance sole as planned, whatever the stance leg's
-        joints do (the stabilizer leans the body over the stance ankle): T_swing = T_stance,measured
-        T_stance,planned⁻¹ T_swing,planned in B, ramped in over the first part of the swing and held,
-        fading, after touchdown."""
-        contact = plan.contact[k]
-        progress = plan.swing_progress[k]
-        planned_poses = False
-        for j in range(2):
-            stance = 1 - j
-            if not contact[j] and contact[stance] and not self.stabilizer.landed[j]:
-                if not planned_poses:  # the planned posture's soles, only while a foot swings
-                    self.planned_kinematics.update_poses(q_d)
-                    planned_poses = True
-                measured = self.kinematics.legs[stance]
-                planned = self.planned_kinematics.legs[stance]
-                swing = self.planned_kinematics.legs[j]
-                turn = measured.rotation_sole_to_base @ planned.rotation_sole_to_base.T
-                position = measured.position_sole_in_base_m + turn @ (
-                    swing.position_sole_in_base_m - planned.position_sole_in_base_m
-                )
-                self._swing_twist[j, :3] = position - swing.position_sole_in_base_m
-                self._swing_twist[j, 3:] = 0.5 * np.array(
-                    [turn[2, 1] - turn[1, 2], turn[0, 2] - turn[2, 0], turn[1, 0] - turn[0, 1]]
-                )
-                self._swing_hold[j] = min(1.0, float(progress[j]) / SWING_RAMP)
-            else:
-                self._swing_hold[j] = max(0.0, self._swing_hold[j] - self.period_s / SWING_FADE_S)
 
-    def _fade_out(self, q_d: np.ndarray, tau_Nm: np.ndarray) -> None:
-        """After a fault: the last corrections and the compliant gains fade to open-loop playback."""
-        self.fade = max(0.0, self.fade - self.period_s / self.config.fault_fade_s)
-        q_d += self.fade * self.delta_q_rad
-        tau_Nm += self.fade * self.delta_tau_Nm
-        np.add(self.fade * self.compliant_kp, (1.0 - self.fade) * self.stiff_kp, out=self.kp)
-        np.add(self.fade * self.compliant_kd, (1.0 - self.fade) * self.stiff_kd, out=self.kd)
+@compiled
+def sensor_fault(
+    work: np.ndarray, q_rad: np.ndarray, gyro_rad_s: np.ndarray, accel_m_s2: np.ndarray, force_N: np.ndarray
+) -> int:
+    """A reading out of range (`RANGE_FAULT`: a corner force not finite, negative or beyond the
+    limit, a gyro rate not finite or beyond its limit, an accelerometer or joint reading not
+    finite), else a reading stuck for too long (`STUCK_FAULT` + sensor), else 0."""
+    loop = work[LOOP_AT:LOOP_END]
+    limit, rate = loop[MAX_FORCE], loop[MAX_RATE]
+    for f in force_N:  # NaN fails every comparison, so these also catch non-finite readings
+        if not (f >= 0.0 and f <= limit):
+            return RANGE_FAULT
+    for w in gyro_rad_s:
+        if not abs(w) <= rate:
+            return RANGE_FAULT
+    for a in accel_m_s2:
+        if not math.isfinite(a):
+            return RANGE_FAULT
+    for q in q_rad:
+        if not math.isfinite(q):
+            return RANGE_FAULT
+    which = check_stuck(work[STUCK_AT:STUCK_END], gyro_rad_s, accel_m_s2, force_N)
+    return 0 if which < 0 else STUCK_FAULT + which
 
-    def _sensor_fault(self, state: RobotState) -> str | None:
-        """What is wrong with the sensors the stabilizer reads, or None: a reading out of range (one
-        vectorised check per sensor in the usual case, the readings walked one by one only to name a
-        fault), else one stuck for too long (`StuckSensors`)."""
-        limit = self.config.max_sensor_force_N
-        forces, rate = state.foot_force_N, self.config.max_tilt_rate_rad_s
-        if (  # NaN fails every comparison, so these also catch non-finite readings
-            forces.min() >= 0.0
-            and forces.max() <= limit
-            and np.abs(state.gyro_rad_s).max() <= rate
-            and np.isfinite(state.accel_m_s2).all()
-            and np.isfinite(state.q_rad).all()
-        ):
-            return self.stuck.check(state)
-        for index, value in enumerate(state.foot_force_N):
-            f = float(value)
-            if not math.isfinite(f) or f < 0.0 or f > limit:
-                side = SIDES[index // 4]
-                return f"{side} foot force sensor {index % 4} reads {f:.6g} N (expected 0 to {limit:g})"
-        for value in state.gyro_rad_s:
-            if not abs(float(value)) <= rate:
-                return f"IMU gyro reads {float(value):.6g} rad/s (expected within ±{rate:g})"
-        for value in state.accel_m_s2:
-            if not math.isfinite(float(value)):
-                return f"IMU accelerometer reads {float(value)}"
-        for value in state.q_rad:
-            if not math.isfinite(float(value)):
-                return f"a joint angle reads {float(value)}"
-        return self.stuck.check(state)
+
+@compiled
+def measure_inputs(
+    work: np.ndarray,
+    tree: np.ndarray,
+    plan: np.ndarray,
+    k: int,
+    q_rad: np.ndarray,
+    qd_rad_s: np.ndarray,
+    gyro_rad_s: np.ndarray,
+    accel_m_s2: np.ndarray,
+    force_N: np.ndarray,
+) -> None:
+    """Attitude, kinematics and forces of this period into the stabilizer's `MEASURED` block: the
+    CoM relative to each sole levelled by the estimated tilt and turned into the sole's heading."""
+    loop = work[LOOP_AT:LOOP_END]
+    attitude = work[ATTITUDE_AT:ATTITUDE_END]
+    a = law.PLAN_COM_ACCEL
+    update_attitude(attitude, gyro_rad_s, accel_m_s2, loop[PERIOD], plan[k, a], plan[k, a + 1], plan[k, a + 2])
+    roll, pitch = estimated_roll_rad(attitude), estimated_pitch_rad(attitude)
+    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+    t = loop[TILT : TILT + 9]
+    t[0], t[1], t[2] = cp, sp * sr, sp * cr
+    t[3], t[4], t[5] = 0.0, cr, -sr
+    t[6], t[7], t[8] = -sp, cp * sr, cp * cr
+    block = work[KINEMATICS_AT:KINEMATICS_END]
+    measure(tree, block, q_rad, qd_rad_s)
+    m = work[MEASURED_AT:MEASURED_END]
+    wx, wy, wz = gyro_rad_s[0], gyro_rad_s[1], gyro_rad_s[2]
+    for j in range(2):
+        sole = kin.SOLE_POSE + 12 * j
+        rx = block[kin.COM] - block[sole + 3]
+        ry = block[kin.COM + 1] - block[sole + 7]
+        rz = block[kin.COM + 2] - block[sole + 11]
+        v = kin.SOLE_VELOCITY + 3 * j
+        vx = block[kin.VCOM] - block[v]
+        vy = block[kin.VCOM + 1] - block[v + 1]
+        vz = block[kin.VCOM + 2] - block[v + 2]
+        # ω × r: the torso's rotation moves the CoM over the sole
+        ux, uy, uz = vx + wy * rz - wz * ry, vy + wz * rx - wx * rz, vz + wx * ry - wy * rx
+        lx, ly, lz = t[0] * rx + t[1] * ry + t[2] * rz, t[3] * rx + t[4] * ry + t[5] * rz, t[6] * rx + t[7] * ry + t[8] * rz
+        hx, hy = t[0] * ux + t[1] * uy + t[2] * uz, t[3] * ux + t[4] * uy + t[5] * uz
+        # the sole's x axis, level
+        ax = t[0] * block[sole] + t[1] * block[sole + 4] + t[2] * block[sole + 8]
+        ay = t[3] * block[sole] + t[4] * block[sole + 4] + t[5] * block[sole + 8]
+        yaw = math.atan2(ay, ax)
+        c, s = math.cos(yaw), math.sin(yaw)
+        m[law.SOLE_YAW_IN_LEVEL + j] = yaw
+        m[law.COM_IN_SOLE + 3 * j] = c * lx + s * ly
+        m[law.COM_IN_SOLE + 3 * j + 1] = -s * lx + c * ly
+        m[law.COM_IN_SOLE + 3 * j + 2] = lz
+        m[law.COM_RATE_IN_SOLE + 2 * j] = c * hx + s * hy
+        m[law.COM_RATE_IN_SOLE + 2 * j + 1] = -s * hx + c * hy
+    left, right = kin.SOLE_POSE, kin.SOLE_POSE + 12
+    dx = block[right + 3] - block[left + 3]
+    dy = block[right + 7] - block[left + 7]
+    dz = block[right + 11] - block[left + 11]
+    m[law.RIGHT_FROM_LEFT] = t[0] * dx + t[1] * dy + t[2] * dz
+    m[law.RIGHT_FROM_LEFT + 1] = t[3] * dx + t[4] * dy + t[5] * dz
+    contacts = work[CONTACTS_AT:CONTACTS_END]
+    for j in range(2):
+        f = force_N[4 * j] + force_N[4 * j + 1] + force_N[4 * j + 2] + force_N[4 * j + 3]
+        m[law.FORCE + j] = f
+        m[law.IN_CONTACT + j] = 1.0 if update_contact(contacts, j, f) else 0.0
+
+
+@compiled
+def corrections(
+    work: np.ndarray, joints: np.ndarray, tree: np.ndarray, plan: np.ndarray, k: int, q_d: np.ndarray, qd_d: np.ndarray
+) -> None:
+    """Each sole's offset through its leg's Jacobian into Δq; the ankle torques and the joint
+    friction along the planned motion into Δτ."""
+    loop = work[LOOP_AT:LOOP_END]
+    state = work[STATE_AT:STATE_END]
+    m = work[MEASURED_AT:MEASURED_END]
+    block = work[KINEMATICS_AT:KINEMATICS_END]
+    delta_q, delta_tau = joints[DELTA_Q], joints[DELTA_TAU]
+    for i in range(delta_tau.size):
+        delta_tau[i] = math.tanh(qd_d[i] / FRICTION_SPEED_RAD_S) * joints[FRICTION, i]
+    turn = m[law.SOLE_YAW_IN_LEVEL] - plan[k, law.PLAN_SOLE_YAW]
+    c, s = math.cos(turn), math.sin(turn)
+    swing_corrections(work, tree, plan, k, q_d)
+    t = loop[TILT : TILT + 9]
+    twist = loop[TWIST : TWIST + 6]
+    for j in range(2):
+        x = state[law.SOLE_OFFSET + 3 * j]
+        y = state[law.SOLE_OFFSET + 3 * j + 1]
+        z = state[law.SOLE_OFFSET + 3 * j + 2]
+        lx, ly = c * x - s * y, s * x + c * y
+        twist[0] = t[0] * lx + t[3] * ly + t[6] * z  # tiltᵀ · level
+        twist[1] = t[1] * lx + t[4] * ly + t[7] * z
+        twist[2] = t[2] * lx + t[5] * ly + t[8] * z
+        twist[3:] = 0.0
+        hold = loop[SWING_HOLD + j]
+        for r in range(6):
+            twist[r] += loop[SWING_TWIST + 6 * j + r] * hold
+        solve6(block[kin.JACOBIAN + 36 * j : kin.JACOBIAN + 36 * j + 36], twist, loop[SOLVE : SOLVE + 42])
+        for r in range(6):
+            delta_q[int(loop[LEG + 6 * j + r])] = twist[r]
+        delta_tau[int(loop[ANKLE + 2 * j])] += state[law.ANKLE_TORQUE + 2 * j]
+        delta_tau[int(loop[ANKLE + 2 * j + 1])] += state[law.ANKLE_TORQUE + 2 * j + 1]
+
+
+@compiled
+def swing_corrections(work: np.ndarray, tree: np.ndarray, plan: np.ndarray, k: int, q_d: np.ndarray) -> None:
+    """A swinging foot's pose relative to the stance sole as planned, whatever the stance leg's
+    joints do (the stabilizer leans the body over the stance ankle): T_swing = T_stance,measured
+    T_stance,planned⁻¹ T_swing,planned in B, ramped in over the first part of the swing and held,
+    fading, after touchdown."""
+    loop = work[LOOP_AT:LOOP_END]
+    state = work[STATE_AT:STATE_END]
+    measured = work[KINEMATICS_AT:KINEMATICS_END]
+    planned = work[PLANNED_AT:PLANNED_END]
+    planned_poses = False
+    for j in range(2):
+        stance = 1 - j
+        swinging = plan[k, law.PLAN_CONTACT + j] <= 0.0 and plan[k, law.PLAN_CONTACT + stance] > 0.0
+        if swinging and state[law.LANDED + j] <= 0.0:
+            if not planned_poses:  # the planned posture's soles, only while a foot swings
+                planned_sole_poses(tree, planned, q_d)
+                planned_poses = True
+            ms, ps, sw = kin.SOLE_POSE + 12 * stance, kin.SOLE_POSE + 12 * stance, kin.SOLE_POSE + 12 * j
+            # turn = R_stance,measured R_stance,plannedᵀ
+            turn = loop[SOLVE : SOLVE + 9]
+            for r in range(3):
+                for col in range(3):
+                    turn[3 * r + col] = (
+                        measured[ms + 4 * r] * planned[ps + 4 * col]
+                        + measured[ms + 4 * r + 1] * planned[ps + 4 * col + 1]
+                        + measured[ms + 4 * r + 2] * planned[ps + 4 * col + 2]
+                    )
+            dx = planned[sw + 3] - planned[ps + 3]
+            dy = planned[sw + 7] - planned[ps + 7]
+            dz = planned[sw + 11] - planned[ps + 11]
+            at = SWING_TWIST + 6 * j
+            for r in range(3):
+                position = measured[ms + 4 * r + 3] + turn[3 * r] * dx + turn[3 * r + 1] * dy + turn[3 * r + 2] * dz
+                loop[at + r] = position - planned[sw + 4 * r + 3]
+            loop[at + 3] = 0.5 * (turn[7] - turn[5])
+            loop[at + 4] = 0.5 * (turn[2] - turn[6])
+            loop[at + 5] = 0.5 * (turn[3] - turn[1])
+            loop[SWING_HOLD + j] = min(1.0, plan[k, law.PLAN_SWING_PROGRESS + j] / SWING_RAMP)
+        else:
+            loop[SWING_HOLD + j] = max(0.0, loop[SWING_HOLD + j] - loop[PERIOD] / SWING_FADE_S)
+
+
+@compiled
+def solve6(a_flat: np.ndarray, b: np.ndarray, scratch: np.ndarray) -> None:
+    """b ← A⁻¹ b for a (6, 6) A stored row-major in `a_flat` (Gaussian elimination with partial
+    pivoting on the (6, 7) `scratch`; A is left as it was)."""
+    for r in range(6):
+        for c in range(6):
+            scratch[7 * r + c] = a_flat[6 * r + c]
+        scratch[7 * r + 6] = b[r]
+    for col in range(6):
+        pivot = col
+        for r in range(col + 1, 6):
+            if abs(scratch[7 * r + col]) > abs(scratch[7 * pivot + col]):
+                pivot = r
+        if pivot != col:
+            for c in range(7):
+                scratch[7 * col + c], scratch[7 * pivot + c] = scratch[7 * pivot + c], scratch[7 * col + c]
+        if scratch[7 * col + col] == 0.0:
+            raise ZeroDivisionError("singular leg Jacobian")
+        for r in range(col + 1, 6):
+            factor = scratch[7 * r + col] / scratch[7 * col + col]
+            for c in range(col, 7):
+                scratch[7 * r + c] -= factor * scratch[7 * col + c]
+    for r in range(5, -1, -1):
+        value = scratch[7 * r + 6]
+        for c in range(r + 1, 6):
+            value -= scratch[7 * r + c] * b[c]
+        b[r] = value / scratch[7 * r + r]
+
+
+@compiled
+def fade_out(loop: np.ndarray, joints: np.ndarray, q_d: np.ndarray, tau_Nm: np.ndarray) -> None:
+    """After a fault: the last corrections and the compliant gains fade to open-loop playback."""
+    fade = max(0.0, loop[FADE] - loop[PERIOD] / loop[FAULT_FADE])
+    loop[FADE] = fade
+    for i in range(q_d.size):
+        q_d[i] += fade * joints[DELTA_Q, i]
+        tau_Nm[i] += fade * joints[DELTA_TAU, i]
+        joints[KP, i] = fade * joints[COMPLIANT_KP, i] + (1.0 - fade) * joints[STIFF_KP, i]
+        joints[KD, i] = fade * joints[COMPLIANT_KD, i] + (1.0 - fade) * joints[STIFF_KD, i]
+
+
+def _range_fault(state: RobotState, config: StabilizerConfig) -> str:
+    """The reading out of range that `sensor_fault` found, named."""
+    limit, rate = config.max_sensor_force_N, config.max_tilt_rate_rad_s
+    for index, value in enumerate(state.foot_force_N):
+        f = float(value)
+        if not math.isfinite(f) or f < 0.0 or f > limit:
+            side = SIDES[index // 4]
+            return f"{side} foot force sensor {index % 4} reads {f:.6g} N (expected 0 to {limit:g})"
+    for value in state.gyro_rad_s:
+        if not abs(float(value)) <= rate:
+            return f"IMU gyro reads {float(value):.6g} rad/s (expected within ±{rate:g})"
+    for value in state.accel_m_s2:
+        if not math.isfinite(float(value)):
+            return f"IMU accelerometer reads {float(value)}"
+    for value in state.q_rad:
+        if not math.isfinite(float(value)):
+            return f"a joint angle reads {float(value)}"
+    raise AssertionError("no reading out of range")
 
 
 def unplayable(
@@ -346,18 +548,3 @@ def check_playable(
     reason = unplayable(robot, tables, source)
     if reason is not None:
         raise ConfigurationError(f"{reason} (or play open loop: --no-stabilizer)")
-
-
-def _row(plan: BalancePlan, k: int) -> PlanRow:
-    return PlanRow(
-        plan.contact[k],
-        plan.com_in_sole_m[k],
-        plan.com_rate_in_sole_m_s[k],
-        float(plan.right_share[k]),
-        plan.cop_in_sole_m[k],
-        plan.sole_position_m[k],
-        plan.sole_yaw_rad[k],
-        plan.time_to_touchdown_s[k],
-        plan.landing_position_m[k],
-        plan.swing_progress[k],
-    )

@@ -14,7 +14,7 @@ import pinocchio as pin
 from gaitlab.export import export_one
 from runtime.backend import RobotState
 from runtime.balance.loop import BalanceLoop
-from runtime.player import Player, _Buffers
+from runtime.player import Player
 from runtime.robot.model import Robot, load_robot
 from runtime.sim.mujoco_backend import MujocoSim
 from runtime.table import JointTable
@@ -41,7 +41,7 @@ def _tick_us(
     """Median over repeats of the mean `Player._command` time over the recorded states [µs]."""
     player = Player(robot, MujocoSim(robot), balance=BalanceLoop.of(robot) if stabilized else None)
     state, reference = player._start(tables, None, None)
-    buffers = _Buffers.of(robot.nq)
+    buffers = player._buffers()
     samples = []
     for _ in range(5):
         if player.balance is not None:

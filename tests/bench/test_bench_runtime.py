@@ -114,7 +114,7 @@ def _player_tick_us(robot: Robot) -> tuple[float, float, float]:
     controllers.pd, and the real tick with gravity computed online (median µs of each, measured
     alternately in this run)."""
     from runtime.joint_control import GravitySource
-    from runtime.player import FALL_TILT_RAD, Player, Reference, _Buffers
+    from runtime.player import FALL_TILT_RAD, Player, Reference
     from runtime.sim.mujoco_backend import MujocoSim
     from tests.runtime.tables import synthetic_table
 
@@ -124,7 +124,7 @@ def _player_tick_us(robot: Robot) -> tuple[float, float, float]:
     state = sim.reset(robot.q_standing_rad)
     player.supervisor.reset(state.time_s)
     reference = Reference.of([synthetic_table(robot, 1.0)], state.q_rad, 0.001)
-    buffers = _Buffers.of(robot.nq)
+    buffers, online_buffers = player._buffers(), online._buffers()
     k = 500
     kp, kd, guard = player.kp, player.kd, player.guard
 
@@ -142,7 +142,7 @@ def _player_tick_us(robot: Robot) -> tuple[float, float, float]:
     for _ in range(5):
         samples_player.append(median_us(lambda: player._command(reference, k, state, 0.0, buffers), 4000))
         samples_inline.append(median_us(inline, 4000))
-        samples_online.append(median_us(lambda: online._command(reference, k, state, 0.0, buffers), 4000))
+        samples_online.append(median_us(lambda: online._command(reference, k, state, 0.0, online_buffers), 4000))
     return (
         float(np.median(samples_player)),
         float(np.median(samples_inline)),
