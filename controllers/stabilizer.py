@@ -199,6 +199,32 @@ PLAN_LANDING = ROW.add(2, 3)
 PLAN_SWING_PROGRESS = ROW.add(2)
 PLAN_FRAME_YAW = ROW.add()
 PLAN_COM_ACCEL = ROW.add(3)
+ROW_FIELDS = {
+    "contact": PLAN_CONTACT,
+    "com_in_sole_m": PLAN_COM_IN_SOLE,
+    "com_rate_in_sole_m_s": PLAN_COM_RATE,
+    "right_share": PLAN_RIGHT_SHARE,
+    "cop_in_sole_m": PLAN_COP,
+    "sole_position_m": PLAN_SOLE_POSITION,
+    "sole_yaw_rad": PLAN_SOLE_YAW,
+    "time_to_touchdown_s": PLAN_TIME_TO_TOUCHDOWN,
+    "landing_position_m": PLAN_LANDING,
+    "swing_progress": PLAN_SWING_PROGRESS,
+    "frame_yaw_rad": PLAN_FRAME_YAW,
+    "com_accel_in_world_m_s2": PLAN_COM_ACCEL,
+}
+"""Where each field of a plan row (`runtime.balance.plan.BalancePlan`'s names) goes in `ROW`."""
+
+
+def pack_rows(n: int, fields: dict[str, np.ndarray]) -> np.ndarray:
+    """(n, ROW.size): the plan's `fields` (names of `ROW_FIELDS`, each of n rows; a missing one is
+    zero) packed as the compiled law reads them."""
+    rows = np.zeros((n, ROW.size))
+    for name, value in fields.items():
+        flat = np.asarray(value, dtype=float).reshape(n, -1)
+        offset = ROW_FIELDS[name]
+        rows[:, offset : offset + flat.shape[1]] = flat
+    return rows
 
 
 @compiled
@@ -508,19 +534,4 @@ class PlanRow:
     swing_progress: np.ndarray
 
     def packed(self) -> np.ndarray:
-        row = np.zeros(ROW.size)
-        for offset, value in (
-            (PLAN_CONTACT, self.contact),
-            (PLAN_COM_IN_SOLE, self.com_in_sole_m),
-            (PLAN_COM_RATE, self.com_rate_in_sole_m_s),
-            (PLAN_RIGHT_SHARE, self.right_share),
-            (PLAN_COP, self.cop_in_sole_m),
-            (PLAN_SOLE_POSITION, self.sole_position_m),
-            (PLAN_SOLE_YAW, self.sole_yaw_rad),
-            (PLAN_TIME_TO_TOUCHDOWN, self.time_to_touchdown_s),
-            (PLAN_LANDING, self.landing_position_m),
-            (PLAN_SWING_PROGRESS, self.swing_progress),
-        ):
-            flat = np.ravel(np.asarray(value, dtype=float))
-            row[offset : offset + flat.size] = flat
-        return row
+        return pack_rows(1, {f.name: np.asarray(getattr(self, f.name))[None] for f in fields(self)})[0]

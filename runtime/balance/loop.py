@@ -517,7 +517,7 @@ def _range_fault(state: RobotState, config: StabilizerConfig) -> str:
     for value in state.q_rad:
         if not math.isfinite(float(value)):
             return f"a joint angle reads {float(value)}"
-    raise AssertionError("no reading out of range")
+    raise RuntimeError("sensor_fault found a reading out of range that _range_fault does not")
 
 
 def unplayable(

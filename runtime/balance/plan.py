@@ -72,25 +72,7 @@ class BalancePlan:
 
     def packed(self) -> np.ndarray:
         """(n, ROW.size): each row as the compiled stabilizer reads it (`controllers.stabilizer.ROW`)."""
-        n = len(self)
-        rows = np.zeros((n, law.ROW.size))
-        for offset, value in (
-            (law.PLAN_CONTACT, self.contact),
-            (law.PLAN_COM_IN_SOLE, self.com_in_sole_m),
-            (law.PLAN_COM_RATE, self.com_rate_in_sole_m_s),
-            (law.PLAN_RIGHT_SHARE, self.right_share),
-            (law.PLAN_COP, self.cop_in_sole_m),
-            (law.PLAN_SOLE_POSITION, self.sole_position_m),
-            (law.PLAN_SOLE_YAW, self.sole_yaw_rad),
-            (law.PLAN_TIME_TO_TOUCHDOWN, self.time_to_touchdown_s),
-            (law.PLAN_LANDING, self.landing_position_m),
-            (law.PLAN_SWING_PROGRESS, self.swing_progress),
-            (law.PLAN_FRAME_YAW, self.frame_yaw_rad),
-            (law.PLAN_COM_ACCEL, self.com_accel_in_world_m_s2),
-        ):
-            flat = value.reshape(n, -1)
-            rows[:, offset : offset + flat.shape[1]] = flat
-        return rows
+        return law.pack_rows(len(self), {name: getattr(self, name) for name in law.ROW_FIELDS})
 
 
 def _table_plan(table: JointTable, period_s: float, frame_yaw_rad: float) -> dict[str, np.ndarray]:
