@@ -45,9 +45,14 @@ def test_non_finite_sensor_value_sends_damping_and_nothing_non_finite(
     assert np.all(again.log.damping) and not np.any(again.log.tau_sent_Nm)
 
 
-def test_controller_exception_sends_damping_in_the_same_cycle(stand: JointTable, tulip: Robot) -> None:
+def test_controller_exception_sends_damping_in_the_same_cycle(
+    stand: JointTable, tulip: Robot, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The compiled command raising (here made to, on its 1500th call) ends in damping at once."""
+    import runtime.player
+
     _, player = _player(tulip)
-    original = player.guard.apply
+    original = runtime.player.command
     calls = {"n": 0}
 
     def failing(*args, **kwargs):  # type: ignore[no-untyped-def]
@@ -56,7 +61,7 @@ def test_controller_exception_sends_damping_in_the_same_cycle(stand: JointTable,
             raise RuntimeError("injected")
         return original(*args, **kwargs)
 
-    player.guard.apply = failing  # type: ignore[method-assign]
+    monkeypatch.setattr(runtime.player, "command", failing)
     result = player.play([stand], duration_s=2.0)
     assert result.safety_events[0].state is SafetyState.CONTROLLER_ERROR
     assert result.log.damping[1499] and not result.log.damping[1498]  # tick 1499 is the failing one
