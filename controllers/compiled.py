@@ -1,8 +1,8 @@
 """The controllers' compiled form: numba's `njit` with the project's settings, and named fields of
 one flat float64 buffer, so that a control tick is one compiled call on preallocated arrays.
 
-`compiled` caches the machine code on disk (numba's cache, in `__pycache__` beside the sources or
-the user's cache folder): only the first run after a change compiles it. numba's own cache checks
+`compiled` caches the machine code on disk (numba's cache: `NUMBA_CACHE_DIR` if set, else
+`__pycache__` beside the sources or the user's cache folder): only the first run after a change compiles it. numba's own cache checks
 only the file that defines a function, not the files of the compiled functions it calls (which it
 compiles into it), so here a function's cache is keyed on its file and on every file of compiled
 functions defined before it (its callees are among them). A `Layout` names the fields of one concept's block of a buffer
@@ -18,11 +18,17 @@ import math
 from collections.abc import Callable
 from functools import cache
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any, TypeVar, cast
 
 import numba
 import numpy as np
-from numba.core.caching import CompileResultCacheImpl, FunctionCache, InTreeCacheLocator, UserWideCacheLocator
+from numba.core.caching import (
+    CompileResultCacheImpl,
+    FunctionCache,
+    InTreeCacheLocator,
+    UserProvidedCacheLocator,
+    UserWideCacheLocator,
+)
 
 _SOURCES: list[str] = []
 """The files of the compiled functions, in the order their first function was defined."""
@@ -46,6 +52,10 @@ class _SourcesStamp:
         return hashlib.sha256(b"".join(_file_hash(path) for path in self._sources)).hexdigest()
 
 
+class _UserProvided(_SourcesStamp, UserProvidedCacheLocator):
+    pass
+
+
 class _InTree(_SourcesStamp, InTreeCacheLocator):
     pass
 
@@ -55,7 +65,7 @@ class _UserWide(_SourcesStamp, UserWideCacheLocator):
 
 
 class _Impl(CompileResultCacheImpl):
-    _locator_classes = [_InTree, _UserWide]  # noqa: RUF012 (numba's class attribute)
+    _locator_classes = [_UserProvided, _InTree, _UserWide]  # noqa: RUF012 (numba's class attribute)
 
 
 class _Cache(FunctionCache):
@@ -70,9 +80,9 @@ def compiled(function: Function) -> Function:
     source = inspect.getfile(function)
     if source not in _SOURCES:
         _SOURCES.append(source)
-    dispatcher = numba.njit(function)
-    dispatcher._cache = _Cache(function)
-    return dispatcher  # type: ignore[no-any-return]
+    dispatcher: Any = numba.njit(function)
+    dispatcher._cache = _Cache(function)  # numba's own `cache=True` would set a FunctionCache here
+    return cast(Function, dispatcher)
 
 
 class Layout:

@@ -29,7 +29,6 @@ import numpy as np
 
 from controllers.compiled import compiled
 
-
 GUARD_OK = 0
 """`guard_torque`: the torque passed unchanged."""
 GUARD_CLIPPED = 1
@@ -40,7 +39,7 @@ GUARD_NON_FINITE = 2
 
 @compiled
 def _finite(values: np.ndarray) -> bool:
-    for value in values:
+    for value in values:  # noqa: SIM110 (numba compiles the loop, not a generator)
         if not math.isfinite(value):
             return False
     return True
@@ -209,7 +208,9 @@ class SafetyGuard:
         saturated: list[int] = []
         for i in np.flatnonzero(torque_Nm != clipped).tolist():
             value = torque_Nm[i]
-            outward = (value > 0.0 and q_rad[i] > self.upper_rad[i]) or (value < 0.0 and q_rad[i] < self.lower_rad[i])
+            outward = (value > 0.0 and q_rad[i] > self.upper_rad[i]) or (
+                value < 0.0 and q_rad[i] < self.lower_rad[i]
+            )
             (limited if outward else saturated).append(i)
         out[:] = clipped
         status_ = GuardStatus.JOINT_LIMIT if limited else GuardStatus.SATURATED

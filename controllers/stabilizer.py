@@ -57,6 +57,7 @@ ARRIVE_BEFORE_S = 0.05
 @dataclass(frozen=True)
 class StabilizerGains:
     """Gains and limits (SI units; robot.yaml's `stabilizer` section and the robot's model)."""
+
     mass_kg: float
     """Robot mass M [kg]."""
     sole_half_size_m: tuple[float, float]
@@ -277,7 +278,9 @@ def update(g: np.ndarray, s: np.ndarray, m: np.ndarray, plan: np.ndarray, k: int
     rx, ry = m[RIGHT_FROM_LEFT], m[RIGHT_FROM_LEFT + 1]
     segment_x, segment_y = c * rx + sn * ry, -sn * rx + c * ry  # left → right sole in the plan's axes
     target_share = share
-    both_down = (p[PLAN_CONTACT] > 0.0 or s[LANDED] > 0.0) and (p[PLAN_CONTACT + 1] > 0.0 or s[LANDED + 1] > 0.0)
+    both_down = (p[PLAN_CONTACT] > 0.0 or s[LANDED] > 0.0) and (
+        p[PLAN_CONTACT + 1] > 0.0 or s[LANDED + 1] > 0.0
+    )
     if both_down:
         length2 = segment_x**2 + segment_y**2
         along = (dpx * segment_x + dpy * segment_y) / length2
@@ -298,7 +301,9 @@ def update(g: np.ndarray, s: np.ndarray, m: np.ndarray, plan: np.ndarray, k: int
 
 
 @compiled
-def dcm_error(g: np.ndarray, s: np.ndarray, m: np.ndarray, p: np.ndarray, pelvis_x: float, pelvis_y: float) -> None:
+def dcm_error(
+    g: np.ndarray, s: np.ndarray, m: np.ndarray, p: np.ndarray, pelvis_x: float, pelvis_y: float
+) -> None:
     """The DCM error blended over the loaded feet by load, in the plan's world axes [m]; the
     planned-down feet with equal weights when none is loaded."""
     total = 0.0
@@ -316,7 +321,12 @@ def dcm_error(g: np.ndarray, s: np.ndarray, m: np.ndarray, p: np.ndarray, pelvis
         shift_x, shift_y = pelvis_x - s[OFFSET + 2 * j], pelvis_y - s[OFFSET + 2 * j + 1]
         ref_x = p[PLAN_COM_IN_SOLE + 3 * j] + c * shift_x + sn * shift_y
         ref_y = p[PLAN_COM_IN_SOLE + 3 * j + 1] - sn * shift_x + c * shift_y
-        jx = m[COM_IN_SOLE + 3 * j] + m[COM_RATE_IN_SOLE + 2 * j] / omega - ref_x - p[PLAN_COM_RATE + 2 * j] / omega
+        jx = (
+            m[COM_IN_SOLE + 3 * j]
+            + m[COM_RATE_IN_SOLE + 2 * j] / omega
+            - ref_x
+            - p[PLAN_COM_RATE + 2 * j] / omega
+        )
         jy = (
             m[COM_IN_SOLE + 3 * j + 1]
             + m[COM_RATE_IN_SOLE + 2 * j + 1] / omega
@@ -408,9 +418,7 @@ def touchdown(g: np.ndarray, s: np.ndarray, m: np.ndarray, p: np.ndarray, truste
 
 
 @compiled
-def _step_target(
-    g: np.ndarray, value: float, cop: float, axis: int, grow: float, shift: float
-) -> float:
+def _step_target(g: np.ndarray, value: float, cop: float, axis: int, grow: float, shift: float) -> float:
     """Along one axis of the stance sole's heading frame: the change of the landing that takes the
     predicted DCM error at touchdown back within what the double support absorbs [m]."""
     half = g[HALF_SIZE + axis] - g[COP_MARGIN]
@@ -428,7 +436,11 @@ def step(g: np.ndarray, s: np.ndarray, p: np.ndarray) -> None:
     dt = g[DT]
     stance = 0 if p[PLAN_CONTACT] > 0.0 else 1
     swing = 1 - stance
-    if s[LANDED + swing] > 0.0 or s[AIRBORNE + swing] <= 0.0 or p[PLAN_SOLE_POSITION + 3 * swing + 2] < LIFTED_M:
+    if (
+        s[LANDED + swing] > 0.0
+        or s[AIRBORNE + swing] <= 0.0
+        or p[PLAN_SOLE_POSITION + 3 * swing + 2] < LIFTED_M
+    ):
         return  # a foot on the ground stays where it is
     omega = math.sqrt(GRAVITY_M_S2 / p[PLAN_COM_IN_SOLE + 3 * stance + 2])
     grow = math.exp(omega * p[PLAN_TIME_TO_TOUCHDOWN + swing])

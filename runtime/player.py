@@ -262,7 +262,9 @@ def _torque(
     torque = rows[TORQUE]
     for i in range(torque.size):
         torque[i] = rows[PD, i] + rows[FEEDFORWARD, i]
-    status = guard_torque(rows[TARGET], q_rad, qd_rad_s, torque, rows[LOWER], rows[UPPER], rows[LIMIT], torque)
+    status = guard_torque(
+        rows[TARGET], q_rad, qd_rad_s, torque, rows[LOWER], rows[UPPER], rows[LIMIT], torque
+    )
     if status == GUARD_NON_FINITE:
         return NON_FINITE
     x, y = quat_wxyz[1], quat_wxyz[2]
@@ -310,7 +312,19 @@ def command_balanced(
     _feedforward(rows, reference_q_rad, reference_tau_Nm, k)
     qd_d = reference_qd_rad_s[k]
     fault = balance_loop.tick(
-        work, joints, tree, plan, k, q_rad, qd_rad_s, gyro_rad_s, accel_m_s2, force_N, rows[TARGET], qd_d, rows[FEEDFORWARD]
+        work,
+        joints,
+        tree,
+        plan,
+        k,
+        q_rad,
+        qd_rad_s,
+        gyro_rad_s,
+        accel_m_s2,
+        force_N,
+        rows[TARGET],
+        qd_d,
+        rows[FEEDFORWARD],
     )
     kp, kd = joints[balance_loop.KP], joints[balance_loop.KD]
     return _torque(rows, qd_d, q_rad, qd_rad_s, quat_wxyz, kp, kd) + BALANCE_FAULT * fault

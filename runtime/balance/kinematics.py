@@ -86,7 +86,9 @@ def kinematic_tree(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
         frame = model.frames[model.getFrameId(robot.sole_frame(side))]
         block[SOLE_PARENT + j] = frame.parentJoint
         block[SOLE_PLACEMENT + 12 * j : SOLE_PLACEMENT + 12 * (j + 1)] = _pose_row(frame.placement)
-        block[LEG_JOINT + 6 * j : LEG_JOINT + 6 * (j + 1)] = [model.getJointId(n) for n in robot.leg_joints(side)]
+        block[LEG_JOINT + 6 * j : LEG_JOINT + 6 * (j + 1)] = [
+            model.getJointId(n) for n in robot.leg_joints(side)
+        ]
     block[TOTAL_MASS] = tree[:, MASS].sum()
     return tree, block
 
@@ -96,7 +98,9 @@ def _pose_row(placement: pin.SE3) -> np.ndarray:
 
 
 @compiled
-def _compose(a: np.ndarray, i: int, pa: int, b: np.ndarray, k: int, pb: int, out: np.ndarray, m: int, po: int) -> None:
+def _compose(
+    a: np.ndarray, i: int, pa: int, b: np.ndarray, k: int, pb: int, out: np.ndarray, m: int, po: int
+) -> None:
     """out[m, po:] = a[i, pa:] · b[k, pb:] for (3, 4) [R | p] poses stored row-major in rows of 2-D arrays."""
     for r in range(3):
         a0, a1, a2 = a[i, pa + 4 * r], a[i, pa + 4 * r + 1], a[i, pa + 4 * r + 2]
@@ -124,14 +128,14 @@ def forward_kinematics(tree: np.ndarray, q_rad: np.ndarray, qd_rad_s: np.ndarray
     for i in range(tree.shape[0]):
         parent = int(tree[i, PARENT])
         if parent < 0:
-            for c in range(12):
-                tree[i, POSE + c] = tree[i, PLACEMENT + c]
-            for c in range(6):
-                tree[i, OMEGA + c] = 0.0
+            for e in range(12):
+                tree[i, POSE + e] = tree[i, PLACEMENT + e]
+            for e in range(6):
+                tree[i, OMEGA + e] = 0.0
             continue
         axis = int(tree[i, AXIS])
-        for c in range(12):
-            tree[i, LOCAL + c] = tree[i, PLACEMENT + c]
+        for e in range(12):
+            tree[i, LOCAL + e] = tree[i, PLACEMENT + e]
         rate = 0.0
         if axis >= 0:  # the placement, then the rotation about the joint's own axis
             index = int(tree[i, Q_INDEX])
@@ -144,7 +148,9 @@ def forward_kinematics(tree: np.ndarray, q_rad: np.ndarray, qd_rad_s: np.ndarray
                 tree[i, LOCAL + 4 * r + b] = -s * ra + c * rb
         _compose(tree, parent, POSE, tree, i, LOCAL, tree, i, POSE)
         if rates:
-            _point_velocity(tree, parent, tree[i, POSE + 3], tree[i, POSE + 7], tree[i, POSE + 11], tree, i, VELOCITY)
+            _point_velocity(
+                tree, parent, tree[i, POSE + 3], tree[i, POSE + 7], tree[i, POSE + 11], tree, i, VELOCITY
+            )
             for r in range(3):
                 spin = tree[i, POSE + 4 * r + axis] * rate if axis >= 0 else 0.0
                 tree[i, OMEGA + r] = tree[parent, OMEGA + r] + spin
@@ -155,7 +161,17 @@ def sole_poses(tree: np.ndarray, block: np.ndarray) -> None:
     """Each sole's pose in B from the tree's POSE into the block's SOLE_POSE."""
     flat = block.reshape((1, block.size))
     for j in range(2):
-        _compose(tree, int(block[SOLE_PARENT + j]), POSE, flat, 0, SOLE_PLACEMENT + 12 * j, flat, 0, SOLE_POSE + 12 * j)
+        _compose(
+            tree,
+            int(block[SOLE_PARENT + j]),
+            POSE,
+            flat,
+            0,
+            SOLE_PLACEMENT + 12 * j,
+            flat,
+            0,
+            SOLE_POSE + 12 * j,
+        )
 
 
 @compiled

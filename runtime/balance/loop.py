@@ -31,10 +31,16 @@ from controllers.compiled import Layout, compiled
 from controllers.stabilizer import GAINS, MEASURED, ROW, STATE, StabilizerGains
 from runtime.backend import RobotState
 from runtime.balance import kinematics as kin
-from runtime.balance.estimation import ATTITUDE, CONTACTS, AttitudeEstimator, ContactDetector, update_attitude
+from runtime.balance.estimation import (
+    ATTITUDE,
+    CONTACTS,
+    AttitudeEstimator,
+    ContactDetector,
+    update_attitude,
+    update_contact,
+)
 from runtime.balance.estimation import pitch_rad as estimated_pitch_rad
 from runtime.balance.estimation import roll_rad as estimated_roll_rad
-from runtime.balance.estimation import update_contact
 from runtime.balance.kinematics import KINEMATICS, kinematic_tree, measure, planned_sole_poses
 from runtime.balance.plan import BalancePlan
 from runtime.balance.stuck_sensors import STUCK, StuckSensors, check_stuck, stuck_message
@@ -331,7 +337,9 @@ def measure_inputs(
     loop = work[LOOP_AT:LOOP_END]
     attitude = work[ATTITUDE_AT:ATTITUDE_END]
     a = law.PLAN_COM_ACCEL
-    update_attitude(attitude, gyro_rad_s, accel_m_s2, loop[PERIOD], plan[k, a], plan[k, a + 1], plan[k, a + 2])
+    update_attitude(
+        attitude, gyro_rad_s, accel_m_s2, loop[PERIOD], plan[k, a], plan[k, a + 1], plan[k, a + 2]
+    )
     roll, pitch = estimated_roll_rad(attitude), estimated_pitch_rad(attitude)
     cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
     t = loop[TILT : TILT + 9]
@@ -353,7 +361,11 @@ def measure_inputs(
         vz = block[kin.VCOM + 2] - block[v + 2]
         # ω × r: the torso's rotation moves the CoM over the sole
         ux, uy, uz = vx + wy * rz - wz * ry, vy + wz * rx - wx * rz, vz + wx * ry - wy * rx
-        lx, ly, lz = t[0] * rx + t[1] * ry + t[2] * rz, t[3] * rx + t[4] * ry + t[5] * rz, t[6] * rx + t[7] * ry + t[8] * rz
+        lx, ly, lz = (
+            t[0] * rx + t[1] * ry + t[2] * rz,
+            t[3] * rx + t[4] * ry + t[5] * rz,
+            t[6] * rx + t[7] * ry + t[8] * rz,
+        )
         hx, hy = t[0] * ux + t[1] * uy + t[2] * uz, t[3] * ux + t[4] * uy + t[5] * uz
         # the sole's x axis, level
         ax = t[0] * block[sole] + t[1] * block[sole + 4] + t[2] * block[sole + 8]
@@ -381,7 +393,13 @@ def measure_inputs(
 
 @compiled
 def corrections(
-    work: np.ndarray, joints: np.ndarray, tree: np.ndarray, plan: np.ndarray, k: int, q_d: np.ndarray, qd_d: np.ndarray
+    work: np.ndarray,
+    joints: np.ndarray,
+    tree: np.ndarray,
+    plan: np.ndarray,
+    k: int,
+    q_d: np.ndarray,
+    qd_d: np.ndarray,
 ) -> None:
     """Each sole's offset through its leg's Jacobian into Δq; the ankle torques and the joint
     friction along the planned motion into Δτ."""
@@ -449,7 +467,9 @@ def swing_corrections(work: np.ndarray, tree: np.ndarray, plan: np.ndarray, k: i
             dz = planned[sw + 11] - planned[ps + 11]
             at = SWING_TWIST + 6 * j
             for r in range(3):
-                position = measured[ms + 4 * r + 3] + turn[3 * r] * dx + turn[3 * r + 1] * dy + turn[3 * r + 2] * dz
+                position = (
+                    measured[ms + 4 * r + 3] + turn[3 * r] * dx + turn[3 * r + 1] * dy + turn[3 * r + 2] * dz
+                )
                 loop[at + r] = position - planned[sw + 4 * r + 3]
             loop[at + 3] = 0.5 * (turn[7] - turn[5])
             loop[at + 4] = 0.5 * (turn[2] - turn[6])

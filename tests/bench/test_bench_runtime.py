@@ -142,7 +142,9 @@ def _player_tick_us(robot: Robot) -> tuple[float, float, float]:
     for _ in range(5):
         samples_player.append(median_us(lambda: player._command(reference, k, state, 0.0, buffers), 4000))
         samples_inline.append(median_us(inline, 4000))
-        samples_online.append(median_us(lambda: online._command(reference, k, state, 0.0, online_buffers), 4000))
+        samples_online.append(
+            median_us(lambda: online._command(reference, k, state, 0.0, online_buffers), 4000)
+        )
     return (
         float(np.median(samples_player)),
         float(np.median(samples_inline)),

@@ -16,7 +16,9 @@ from runtime.robot.side import SIDES
 TOLERANCE = 1e-12
 
 
-def _pinocchio(robot: Robot, q_rad: np.ndarray, qd_rad_s: np.ndarray) -> tuple[pin.Model, pin.Data, np.ndarray]:
+def _pinocchio(
+    robot: Robot, q_rad: np.ndarray, qd_rad_s: np.ndarray
+) -> tuple[pin.Model, pin.Data, np.ndarray]:
     """pinocchio's floating-base model at the posture, the torso at rest at the origin."""
     model = robot.pinocchio_floating_base
     data = model.createData()
