@@ -9,7 +9,6 @@ that its figures (distance, heading, tracking, torque peaks, slip) and recording
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -267,8 +266,7 @@ def _torque(
     )
     if status == GUARD_NON_FINITE:
         return NON_FINITE
-    x, y = quat_wxyz[1], quat_wxyz[2]
-    if math.acos(min(max(1.0 - 2.0 * (x * x + y * y), -1.0), 1.0)) > rows[SETTINGS, FALL_TILT]:
+    if tilt_of_quat_wxyz(quat_wxyz) > rows[SETTINGS, FALL_TILT]:
         return FALL
     return SENT
 

@@ -75,6 +75,9 @@ PERIOD = LOOP.add()
 FAULT_FADE = LOOP.add()
 MAX_FORCE = LOOP.add()
 MAX_RATE = LOOP.add()
+FAULT_AT = LOOP.add()
+"""The reading `sensor_fault` found out of range: 0–7 the corner forces, 8–10 the gyro, 11–13 the
+accelerometer, 14 on the joint angles."""
 LEG = LOOP.add(2, 6)
 """Robot joint index of each leg joint, hip yaw to ankle roll."""
 ANKLE = LOOP.add(2, 2)
@@ -247,7 +250,7 @@ class BalanceLoop:
     def note_fault(self, code: int, state: RobotState) -> None:
         """Latch the warning of the fault `tick` answered with `code` (> 0) at `state`."""
         if code == RANGE_FAULT:
-            problem = _range_fault(state, self.config)
+            problem = _range_fault(int(self._loop[FAULT_AT]), state, self.config)
         else:
             problem = stuck_message(self.stuck.block, code - STUCK_FAULT)
         self.warnings.append(f"t = {state.time_s:.3f} s: {problem}; stabilizer off (open loop)")
@@ -304,18 +307,22 @@ def sensor_fault(
     finite), else a reading stuck for too long (`STUCK_FAULT` + sensor), else 0."""
     loop = work[LOOP_AT:LOOP_END]
     limit, rate = loop[MAX_FORCE], loop[MAX_RATE]
-    for f in force_N:  # NaN fails every comparison, so these also catch non-finite readings
-        if not (f >= 0.0 and f <= limit):
-            return RANGE_FAULT
-    for w in gyro_rad_s:
-        if not abs(w) <= rate:
-            return RANGE_FAULT
-    for a in accel_m_s2:
-        if not math.isfinite(a):
-            return RANGE_FAULT
-    for q in q_rad:
-        if not math.isfinite(q):
-            return RANGE_FAULT
+    at = -1
+    for i, f in enumerate(force_N):  # NaN fails every comparison, so these also catch non-finite readings
+        if at < 0 and not (f >= 0.0 and f <= limit):
+            at = i
+    for i, w in enumerate(gyro_rad_s):
+        if at < 0 and not abs(w) <= rate:
+            at = 8 + i
+    for i, a in enumerate(accel_m_s2):
+        if at < 0 and not math.isfinite(a):
+            at = 11 + i
+    for i, q in enumerate(q_rad):
+        if at < 0 and not math.isfinite(q):
+            at = 14 + i
+    if at >= 0:
+        loop[FAULT_AT] = at
+        return RANGE_FAULT
     which = check_stuck(work[STUCK_AT:STUCK_END], gyro_rad_s, accel_m_s2, force_N)
     return 0 if which < 0 else STUCK_FAULT + which
 
@@ -520,24 +527,17 @@ def fade_out(loop: np.ndarray, joints: np.ndarray, q_d: np.ndarray, tau_Nm: np.n
         joints[KD, i] = fade * joints[COMPLIANT_KD, i] + (1.0 - fade) * joints[STIFF_KD, i]
 
 
-def _range_fault(state: RobotState, config: StabilizerConfig) -> str:
-    """The reading out of range that `sensor_fault` found, named."""
-    limit, rate = config.max_sensor_force_N, config.max_tilt_rate_rad_s
-    for index, value in enumerate(state.foot_force_N):
-        f = float(value)
-        if not math.isfinite(f) or f < 0.0 or f > limit:
-            side = SIDES[index // 4]
-            return f"{side} foot force sensor {index % 4} reads {f:.6g} N (expected 0 to {limit:g})"
-    for value in state.gyro_rad_s:
-        if not abs(float(value)) <= rate:
-            return f"IMU gyro reads {float(value):.6g} rad/s (expected within ±{rate:g})"
-    for value in state.accel_m_s2:
-        if not math.isfinite(float(value)):
-            return f"IMU accelerometer reads {float(value)}"
-    for value in state.q_rad:
-        if not math.isfinite(float(value)):
-            return f"a joint angle reads {float(value)}"
-    raise RuntimeError("sensor_fault found a reading out of range that _range_fault does not")
+def _range_fault(at: int, state: RobotState, config: StabilizerConfig) -> str:
+    """The reading `sensor_fault` found out of range (its FAULT_AT), named."""
+    if at < 8:
+        side, value, limit = SIDES[at // 4], float(state.foot_force_N[at]), config.max_sensor_force_N
+        return f"{side} foot force sensor {at % 4} reads {value:.6g} N (expected 0 to {limit:g})"
+    if at < 11:
+        value, rate = float(state.gyro_rad_s[at - 8]), config.max_tilt_rate_rad_s
+        return f"IMU gyro reads {value:.6g} rad/s (expected within ±{rate:g})"
+    if at < 14:
+        return f"IMU accelerometer reads {float(state.accel_m_s2[at - 11])}"
+    return f"a joint angle reads {float(state.q_rad[at - 14])}"
 
 
 def unplayable(

@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+
+from controllers.compiled import compiled
 
 
 def rpy_to_matrix(rpy_rad: np.ndarray) -> np.ndarray:
@@ -93,14 +97,14 @@ def rotation_of_quat_wxyz(quat_wxyz: np.ndarray) -> np.ndarray:
     )
 
 
+@compiled
 def tilt_of_quat_wxyz(quat_wxyz: np.ndarray) -> float:
     """Angle between a body's z axis and the world's vertical [rad], of a unit quaternion (w, x, y, z).
 
-    Scalar arithmetic: the player evaluates it every control period for the fall check.
+    Compiled: the player's compiled command evaluates it every control period for the fall check.
     """
-    _, x, y, _ = quat_wxyz
-    z_axis_z = 1.0 - 2.0 * (x * x + y * y)
-    return float(np.arccos(np.clip(z_axis_z, -1.0, 1.0)))
+    x, y = quat_wxyz[1], quat_wxyz[2]
+    return math.acos(min(max(1.0 - 2.0 * (x * x + y * y), -1.0), 1.0))
 
 
 def yaw_of_quat_wxyz(quat_wxyz: np.ndarray) -> float:
