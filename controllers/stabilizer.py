@@ -493,13 +493,22 @@ class Stabilizer:
         self.sole_offset_m = view(self.state, SOLE_OFFSET, 2, 3)
         self.offset_m = view(self.state, OFFSET, 2, 2)
         self.height_m = view(self.state, HEIGHT, 2)
-        self.landed = view(self.state, LANDED, 2)
         self.dcm_error_m = view(self.state, DCM_ERROR, 2)
         self.reset()
 
     @property
     def leg_difference_m(self) -> float:
         return float(self.state[LEG_DIFFERENCE])
+
+    @property
+    def landed(self) -> tuple[bool, bool]:
+        """Each swinging foot met the ground early and is held where it met it."""
+        return bool(self.state[LANDED]), bool(self.state[LANDED + 1])
+
+    @property
+    def lowering(self) -> tuple[bool, bool]:
+        """Each swinging foot is being put down early (stepping)."""
+        return bool(self.state[LOWERING]), bool(self.state[LOWERING + 1])
 
     def reset(self) -> None:
         reset(self.state)
