@@ -263,9 +263,3 @@ class MeasuredKinematics:
     def update_poses(self, q_rad: np.ndarray) -> None:
         """Only the soles' poses at joint angles `q_rad` [rad]."""
         planned_sole_poses(self.tree, self.block, q_rad)
-
-
-def rotation_of_tilt(roll_rad: float, pitch_rad: float) -> np.ndarray:
-    """Ry(pitch) Rx(roll): the torso's attitude without its yaw (R = Rz Ry Rx)."""
-    cr, sr, cp, sp = math.cos(roll_rad), math.sin(roll_rad), math.cos(pitch_rad), math.sin(pitch_rad)
-    return np.array([[cp, sp * sr, sp * cr], [0.0, cr, -sr], [-sp, cp * sr, cp * cr]])

@@ -202,10 +202,10 @@ class BalanceLoop:
         self.plan: BalancePlan | None = None
         self.rows = np.zeros((0, ROW.size))
         """The plan packed for `tick`, one `controllers.stabilizer.ROW` per reference row."""
-        self.start_kp()
+        self._reset_gains()
 
-    def start_kp(self) -> None:
-        """The compliant gains, no correction, no fault."""
+    def _reset_gains(self) -> None:
+        """The compliant gains, no correction, no fault: how a run starts."""
         self.joints[KP], self.joints[KD] = self.compliant_kp, self.compliant_kd
         self.delta_q_rad[:] = 0.0
         self.delta_tau_Nm[:] = 0.0
@@ -244,8 +244,9 @@ class BalanceLoop:
         self.estimator.reset(state.quat_torso_to_world_wxyz)
         self.contacts.reset()
         self.stuck.reset()
-        self._loop[SWING_TWIST : SWING_HOLD + 2] = 0.0
-        self.start_kp()
+        self._loop[SWING_TWIST : SWING_TWIST + 12] = 0.0
+        self._loop[SWING_HOLD : SWING_HOLD + 2] = 0.0
+        self._reset_gains()
 
     def note_fault(self, code: int, state: RobotState) -> None:
         """Latch the warning of the fault `tick` answered with `code` (> 0) at `state`."""
