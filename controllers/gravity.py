@@ -14,7 +14,10 @@ of the point at B's origin and angular velocity, over the joints of the stance c
 (the sole origin drops out: the ground reaction of a static robot acts along a line through the
 CoM). It equals the floating-base recipe "place the base so that sole j is the world, take
 `computeGeneralizedGravity`, remove the support wrench" and is checked against it in the tests.
-One `jacobianCenterOfMass` call gives everything both feet need.
+Compiled (`gravity_torque`): the model's kinematic tree (`controllers.kinematic_tree`) walked once
+per call, each joint's column of the CoM Jacobian from the mass and first moment of what it
+carries, `J_com,k = a_k × (s_k − m_k p_k) / M_moving` (a_k, p_k the joint's axis and origin, m_k, s_k
+the mass and first moment of its subtree), and `Jᵀ [n ; c × n]` of joint k `a_k · ((c − p_k) × n)`.
 """
 
 from __future__ import annotations
@@ -25,6 +28,21 @@ from typing import TypeVar
 
 import numpy as np
 import pinocchio as pin
+
+from controllers.compiled import Layout, compiled
+from controllers.kinematic_tree import (
+    AXIS,
+    LEVER,
+    MASS,
+    PARENT,
+    POSE,
+    SUBTREE_MASS,
+    SUBTREE_MOMENT,
+    compose,
+    forward_kinematics,
+    pose_row,
+    tree_of,
+)
 
 Distance = TypeVar("Distance")
 """A distance or an array of them: floats, numpy arrays or CasADi expressions (the same arithmetic)."""
@@ -62,11 +80,121 @@ def horizontal_distance_m(point_m: Sequence[float], origin_m: Sequence[float], u
     return math.sqrt(hx * hx + hy * hy + hz * hz)
 
 
+_distance = compiled(horizontal_distance_m)
+_right_support_weight = compiled(right_support_weight)
+
+GRAVITY = Layout()
+"""The gravity compensation's block."""
+GRAVITY_M_S2 = GRAVITY.add()
+TOTAL_MASS = GRAVITY.add()
+SOLE_PARENT = GRAVITY.add(2)
+"""Tree row of each sole's parent joint, left then right."""
+SOLE_PLACEMENT = GRAVITY.add(2, 3, 4)
+SOLE_POSE = GRAVITY.add(2, 3, 4)
+"""Scratch: each sole's pose in B."""
+ALPHA = GRAVITY.add()
+"""The α of the last call."""
+
+JOINTS = Layout()
+"""Columns of the per-joint array (robot joint order)."""
+ROW = JOINTS.add()
+"""The joint's tree row."""
+IN_CHAIN = JOINTS.add(2)
+"""1 if the joint is on the chain from the base to the left, the right sole."""
+
+
+@compiled
+def gravity_torque(
+    tree: np.ndarray,
+    block: np.ndarray,
+    joints: np.ndarray,
+    q_rad: np.ndarray,
+    alpha: float,
+    auto: bool,
+    out: np.ndarray,
+) -> None:
+    """τ_g = α G_R(q) + (1 − α) G_L(q) [N·m] into `out` (robot order) at joint angles `q_rad`; α from
+    the CoM and the soles when `auto` (then written to ALPHA, as the given one is)."""
+    forward_kinematics(tree, q_rad, q_rad, False)
+    n = tree.shape[0]
+    for i in range(n):
+        mass = tree[i, MASS]
+        tree[i, SUBTREE_MASS] = mass
+        for r in range(3):
+            lever = tree[i, POSE + 4 * r] * tree[i, LEVER] + tree[i, POSE + 4 * r + 1] * tree[i, LEVER + 1]
+            lever += tree[i, POSE + 4 * r + 2] * tree[i, LEVER + 2]
+            tree[i, SUBTREE_MOMENT + r] = mass * (tree[i, POSE + 4 * r + 3] + lever)
+    for i in range(n - 1, 0, -1):
+        parent = int(tree[i, PARENT])
+        tree[parent, SUBTREE_MASS] += tree[i, SUBTREE_MASS]
+        for r in range(3):
+            tree[parent, SUBTREE_MOMENT + r] += tree[i, SUBTREE_MOMENT + r]
+    total = block[TOTAL_MASS]
+    cx, cy, cz = (
+        tree[0, SUBTREE_MOMENT] / total,
+        tree[0, SUBTREE_MOMENT + 1] / total,
+        tree[0, SUBTREE_MOMENT + 2] / total,
+    )
+    flat = block.reshape((1, block.size))
+    for j in range(2):
+        compose(
+            tree,
+            int(block[SOLE_PARENT + j]),
+            POSE,
+            flat,
+            0,
+            SOLE_PLACEMENT + 12 * j,
+            flat,
+            0,
+            SOLE_POSE + 12 * j,
+        )
+    left, right = SOLE_POSE, SOLE_POSE + 12
+    nLx, nLy, nLz = block[left + 2], block[left + 6], block[left + 10]
+    nRx, nRy, nRz = block[right + 2], block[right + 6], block[right + 10]
+    if auto:
+        ux, uy, uz = nRx + nLx, nRy + nLy, nRz + nLz
+        norm = math.sqrt(ux * ux + uy * uy + uz * uz)
+        up = (ux / norm, uy / norm, uz / norm) if norm > 1e-9 else (nRx, nRy, nRz)
+        com = (cx, cy, cz)
+        d_left = _distance(com, (block[left + 3], block[left + 7], block[left + 11]), up)
+        d_right = _distance(com, (block[right + 3], block[right + 7], block[right + 11]), up)
+        alpha = _right_support_weight(d_left, d_right) if d_left + d_right > 0.0 else 0.5
+    block[ALPHA] = alpha
+    beta = 1.0 - alpha
+    g = block[GRAVITY_M_S2]
+    for i in range(out.size):
+        row = int(joints[i, ROW])
+        axis = int(tree[row, AXIS])
+        ax, ay, az = tree[row, POSE + axis], tree[row, POSE + 4 + axis], tree[row, POSE + 8 + axis]
+        px, py, pz = tree[row, POSE + 3], tree[row, POSE + 7], tree[row, POSE + 11]
+        mass = tree[row, SUBTREE_MASS]
+        sx = tree[row, SUBTREE_MOMENT] - mass * px
+        sy = tree[row, SUBTREE_MOMENT + 1] - mass * py
+        sz = tree[row, SUBTREE_MOMENT + 2] - mass * pz
+        tx, ty, tz = ay * sz - az * sy, az * sx - ax * sz, ax * sy - ay * sx  # M_moving J_com column
+        torque = g * (alpha * (tx * nRx + ty * nRy + tz * nRz) + beta * (tx * nLx + ty * nLy + tz * nLz))
+        dx, dy, dz = cx - px, cy - py, cz - pz
+        if joints[i, IN_CHAIN + 1] > 0.0:  # a · ((c − p) × n_R)
+            torque -= (
+                g
+                * total
+                * alpha
+                * (ax * (dy * nRz - dz * nRy) + ay * (dz * nRx - dx * nRz) + az * (dx * nRy - dy * nRx))
+            )
+        if joints[i, IN_CHAIN] > 0.0:
+            torque -= (
+                g
+                * total
+                * beta
+                * (ax * (dy * nLz - dz * nLy) + ay * (dz * nLx - dx * nLz) + az * (dx * nLy - dy * nLx))
+            )
+        out[i] = torque
+
+
 class GravityCompensation:
     """Static gravity torques of one robot, `G_L`, `G_R`, α and their blend, in robot joint order.
 
-    Preallocates its pinocchio data and buffers: a call allocates only the result when no `out`
-    is given (and the small arrays pinocchio's bindings return). Not thread-safe.
+    Preallocated: a call allocates only the result when no `out` is given. Not thread-safe.
 
     The horizontal plane used for α is normal to the mean of the two sole z-axes: the ground
     normal when both feet are flat, and a fair compromise while a foot tilts. The gravity
@@ -83,131 +211,23 @@ class GravityCompensation:
         """`model`: the fixed-base pinocchio model (rooted at the base link, revolute joints only);
         `q_index[i]`: where joint i of the robot's order sits in the model's configuration; the sole
         frames: names of frames of `model` at the centre of each foot's contact rectangle."""
-        model = pin.Model(model)
-        self.model = model
-        self.data = model.createData()
+        joint_of_q = {int(model.joints[j].idx_q): j for j in range(1, model.njoints)}
+        rows = [joint_of_q[int(k)] for k in q_index]
+        self.tree = tree_of(model, {row: i for i, row in enumerate(rows)})
+        self.block = np.zeros(GRAVITY.size)
         self.gravity_m_s2 = float(np.linalg.norm(model.gravity.linear))
-        nv = model.nv
-        # The root link's inertia sits in inertias[0] and is not part of data.com[0] / data.Jcom.
-        base_inertia = model.inertias[0]
-        self._mass_base_kg = float(base_inertia.mass)
-        self._moment_base_in_base_kgm = tuple(float(self._mass_base_kg * x) for x in base_inertia.lever)
-        self._mass_moving_kg = float(sum(model.inertias[i].mass for i in range(1, model.njoints)))
-        self.mass_kg = self._mass_base_kg + self._mass_moving_kg
-        self._pin_index = np.array(q_index)
-        nq = len(self._pin_index)
-        self._q_pin_rad = pin.neutral(model)
-        self._sole_frame_ids = {
-            "right": model.getFrameId(right_sole_frame),
-            "left": model.getFrameId(left_sole_frame),
-        }
-        # Joints are revolute (load_robot checks it), so q and v indices coincide.
-        # tau_robot = Q z, z = [J_comᵀ a (nv) ; (Jᵀ [b_R b_L]) row-major (2 nv)]: Q permutes to
-        # robot order and keeps from each foot's column only the joints of that foot's chain.
-        q_matrix = np.zeros((nq, 3 * nv))
-        for i, k in enumerate(self._pin_index):
-            q_matrix[i, k] = 1.0
-        for column, side in enumerate(("right", "left")):
-            chain = self._chain_velocity_indices(side)
-            for i, k in enumerate(self._pin_index):
-                if k in chain:
-                    q_matrix[i, nv + 2 * k + column] = 1.0
-        self._selection = q_matrix
-        self._z = np.zeros(3 * nv)
-        self._z_com = self._z[:nv]
-        self._z_feet = self._z[nv:].reshape(nv, 2)
-        self._coefficients = np.zeros(15)
-        self._a_in_base = self._coefficients[:3]
-        self._b_feet = self._coefficients[3:].reshape(6, 2)
-        self._scratch = np.zeros(nq)
-        self._alpha = 0.5
-        pin.jacobianCenterOfMass(model, self.data, self._q_pin_rad, False)
-        pin.updateFramePlacements(model, self.data)
-        self._views_are_references = self._bind_views()
-
-    def _chain_velocity_indices(self, side: str) -> set[int]:
-        model = self.model
-        parent = model.frames[self._sole_frame_ids[side]].parentJoint
-        return {int(model.joints[j].idx_v) for j in model.supports[parent] if j > 0}
-
-    def _bind_views(self) -> bool:
-        """Hold numpy views into pinocchio's data; True if they are references (pin 4.1 does so).
-
-        If a pinocchio build returned copies instead, `_compute` re-binds them on every call.
-        """
-        data = self.data
-        right, left = self._sole_frame_ids["right"], self._sole_frame_ids["left"]
-        fetch = {
-            "J": lambda: data.J,
-            "Jcom": lambda: data.Jcom,
-            "com": lambda: data.com[0],
-            "right_rotation": lambda: data.oMf[right].rotation,
-            "left_rotation": lambda: data.oMf[left].rotation,
-            "right_translation": lambda: data.oMf[right].translation,
-            "left_translation": lambda: data.oMf[left].translation,
-        }
-        views = {name: get() for name, get in fetch.items()}
-        self._J_T = views["J"].T
-        self._J_com_T = views["Jcom"].T
-        self._position_moving_com_in_base_m = views["com"]
-        self._z_right_sole_in_base = views["right_rotation"][:, 2]
-        self._z_left_sole_in_base = views["left_rotation"][:, 2]
-        self._position_right_sole_in_base_m = views["right_translation"]
-        self._position_left_sole_in_base_m = views["left_translation"]
-        return all(np.shares_memory(views[name], get()) for name, get in fetch.items())
-
-    def _compute(self, q_desired_rad: np.ndarray, alpha: float | None, out: np.ndarray | None) -> np.ndarray:
-        """τ_g for q_d [rad] (robot order) and α (from the CoM when None); writes `out` if given."""
-        self._q_pin_rad[self._pin_index] = q_desired_rad
-        pin.jacobianCenterOfMass(self.model, self.data, self._q_pin_rad, False)
-        pin.updateFramePlacements(self.model, self.data)
-        if not self._views_are_references:
-            self._bind_views()
-        # Whole-body CoM in B [m]: the moving bodies' (data.com[0]) plus the base link's.
-        m_moving = self._mass_moving_kg
-        mass = self.mass_kg
-        bx, by, bz = self._moment_base_in_base_kgm
-        mx, my, mz = self._position_moving_com_in_base_m.tolist()
-        cx, cy, cz = (m_moving * mx + bx) / mass, (m_moving * my + by) / mass, (m_moving * mz + bz) / mass
-        nRx, nRy, nRz = self._z_right_sole_in_base.tolist()
-        nLx, nLy, nLz = self._z_left_sole_in_base.tolist()
-        if alpha is None:
-            ux, uy, uz = nRx + nLx, nRy + nLy, nRz + nLz
-            norm = math.sqrt(ux * ux + uy * uy + uz * uz)
-            up = (ux / norm, uy / norm, uz / norm) if norm > 1e-9 else (nRx, nRy, nRz)
-            com = (cx, cy, cz)
-            d_left = horizontal_distance_m(com, self._position_left_sole_in_base_m.tolist(), up)
-            d_right = horizontal_distance_m(com, self._position_right_sole_in_base_m.tolist(), up)
-            alpha = right_support_weight(d_left, d_right) if d_left + d_right > 0.0 else 0.5
-        beta = 1.0 - alpha
-        g = self.gravity_m_s2
-        w_moving = g * m_moving
-        wR = -g * mass * alpha
-        wL = -g * mass * beta
-        # a = g M_moving (α n_R + (1 − α) n_L); columns of B: −g M α [n_R; c × n_R], same for L.
-        self._coefficients[:] = (
-            w_moving * (alpha * nRx + beta * nLx),
-            w_moving * (alpha * nRy + beta * nLy),
-            w_moving * (alpha * nRz + beta * nLz),
-            wR * nRx,
-            wL * nLx,
-            wR * nRy,
-            wL * nLy,
-            wR * nRz,
-            wL * nLz,
-            wR * (cy * nRz - cz * nRy),
-            wL * (cy * nLz - cz * nLy),
-            wR * (cz * nRx - cx * nRz),
-            wL * (cz * nLx - cx * nLz),
-            wR * (cx * nRy - cy * nRx),
-            wL * (cx * nLy - cy * nLx),
-        )
-        self._alpha = alpha
-        np.dot(self._J_com_T, self._a_in_base, out=self._z_com)
-        np.dot(self._J_T, self._b_feet, out=self._z_feet)
-        if out is None:
-            return self._selection @ self._z
-        return np.dot(self._selection, self._z, out=out)
+        self.mass_kg = float(self.tree[:, MASS].sum())
+        self.block[GRAVITY_M_S2], self.block[TOTAL_MASS] = self.gravity_m_s2, self.mass_kg
+        self.joints = np.zeros((len(rows), JOINTS.size))
+        self.joints[:, ROW] = rows
+        for j, name in enumerate((left_sole_frame, right_sole_frame)):
+            frame = model.frames[model.getFrameId(name)]
+            self.block[SOLE_PARENT + j] = frame.parentJoint
+            self.block[SOLE_PLACEMENT + 12 * j : SOLE_PLACEMENT + 12 * j + 12] = pose_row(frame.placement)
+            chain = set(model.supports[frame.parentJoint])
+            self.joints[:, IN_CHAIN + j] = [row in chain for row in rows]
+        self.block[ALPHA] = 0.5
+        self._scratch = np.zeros(len(rows))
 
     def torque_Nm(
         self, q_desired_rad: np.ndarray, alpha: float | None = None, out: np.ndarray | None = None
@@ -220,14 +240,19 @@ class GravityCompensation:
         """
         if alpha is not None and (alpha < 0.0 or alpha > 1.0):
             raise ValueError(f"α must lie in [0, 1], got {alpha}")
-        return self._compute(q_desired_rad, alpha, out)
+        result = np.zeros(len(self._scratch)) if out is None else out
+        q = np.asarray(q_desired_rad, dtype=float)
+        gravity_torque(
+            self.tree, self.block, self.joints, q, 0.0 if alpha is None else alpha, alpha is None, result
+        )
+        return result
 
     @property
     def last_alpha(self) -> float:
         """The α of the last `torque_Nm` / `alpha` call (for logs)."""
-        return self._alpha
+        return float(self.block[ALPHA])
 
     def alpha(self, q_desired_rad: np.ndarray) -> float:
         """α = d_L / (d_L + d_R) of posture q_d [rad]: 1 with the CoM over the right foot."""
-        self._compute(q_desired_rad, None, self._scratch)
-        return self._alpha
+        self.torque_Nm(q_desired_rad, out=self._scratch)
+        return self.last_alpha

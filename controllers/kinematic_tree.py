@@ -36,6 +36,10 @@ VELOCITY = TREE.add(3)
 """Velocity of the joint frame's origin in B [m/s]."""
 LOCAL = TREE.add(3, 4)
 """Scratch: [R | p] of the joint frame in its parent's at this period's angle."""
+SUBTREE_MASS = TREE.add()
+"""Scratch: the mass of the joint's body and all it carries [kg]."""
+SUBTREE_MOMENT = TREE.add(3)
+"""Scratch: their first moment Σ m c in the root frame [kg·m]."""
 TREE_COLUMNS = TREE.size
 
 

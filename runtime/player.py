@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from controllers.compiled import Layout, compiled
+from controllers.gravity import gravity_torque
 from controllers.guard import GUARD_NON_FINITE, guard_torque
 from controllers.pd import pd_torque
 from runtime.backend import Backend, CommandMode, JointCommand, RobotState
@@ -193,8 +194,7 @@ TORQUE = ROWS.add()
 """The torque to send [N·m]."""
 PD = ROWS.add()
 FEEDFORWARD = ROWS.add()
-"""The feed-forward used: the table's, or the online one (written before the call), as the balance
-loop corrected it [N·m]."""
+"""The feed-forward used: the table's or the online one, as the balance loop corrected it [N·m]."""
 TARGET = ROWS.add()
 """The row's q_d as the balance loop corrected it [rad]."""
 KP = ROWS.add()
@@ -206,7 +206,7 @@ SETTINGS = ROWS.add()
 """Not per joint: the fall tilt [rad] and the feed-forward's source in its first entries."""
 FALL_TILT = 0
 SOURCE = 1
-SOURCE_TABLE, SOURCE_OFF, SOURCE_GIVEN = 0.0, 1.0, 2.0
+SOURCE_TABLE, SOURCE_OFF, SOURCE_ONLINE = 0.0, 1.0, 2.0
 
 SENT = 0
 """The command's outcome (`command`'s answer modulo 4): torque to send, or why not."""
@@ -284,6 +284,27 @@ def command(
 ) -> int:
     """Eq. (11) for row k, open loop: the torque into TORQUE; SENT, NON_FINITE or FALL."""
     _feedforward(rows, reference_q_rad, reference_tau_Nm, k)
+    return _torque(rows, reference_qd_rad_s[k], q_rad, qd_rad_s, quat_wxyz, rows[KP], rows[KD])
+
+
+@compiled
+def command_online(
+    rows: np.ndarray,
+    reference_q_rad: np.ndarray,
+    reference_qd_rad_s: np.ndarray,
+    reference_tau_Nm: np.ndarray,
+    k: int,
+    q_rad: np.ndarray,
+    qd_rad_s: np.ndarray,
+    quat_wxyz: np.ndarray,
+    tree: np.ndarray,
+    block: np.ndarray,
+    joints: np.ndarray,
+) -> int:
+    """Eq. (11) for row k, open loop, with τ_g of eq. (13) computed at the row's q_d
+    (`controllers.gravity.gravity_torque` on the compensation's buffers); SENT, NON_FINITE or FALL."""
+    _feedforward(rows, reference_q_rad, reference_tau_Nm, k)
+    gravity_torque(tree, block, joints, rows[TARGET], 0.0, True, rows[FEEDFORWARD])
     return _torque(rows, reference_qd_rad_s[k], q_rad, qd_rad_s, quat_wxyz, rows[KP], rows[KD])
 
 
@@ -453,7 +474,7 @@ class Player:
         rows[SETTINGS, SOURCE] = (
             SOURCE_OFF
             if self.gravity is GravitySource.OFF
-            else SOURCE_GIVEN
+            else SOURCE_ONLINE
             if self.gravity_compensation is not None
             else SOURCE_TABLE
         )
@@ -469,11 +490,23 @@ class Player:
         if self.supervisor.damping:
             gravity = buffers.zero if self.gravity is GravitySource.OFF else reference.tau_feedforward_Nm[k]
             return CommandMode.DAMPING, gravity
-        balance = self.balance
+        balance, online = self.balance, self.gravity_compensation
         try:
-            if self.gravity_compensation is not None:
-                self.gravity_compensation.torque_Nm(reference.q_rad[k], out=buffers.feedforward)
-            if balance is None:
+            if online is not None:
+                code = command_online(
+                    buffers.rows,
+                    reference.q_rad,
+                    reference.qd_rad_s,
+                    reference.tau_feedforward_Nm,
+                    k,
+                    last.q_rad,
+                    last.qd_rad_s,
+                    last.quat_torso_to_world_wxyz,
+                    online.tree,
+                    online.block,
+                    online.joints,
+                )
+            elif balance is None:
                 code = command(
                     buffers.rows,
                     reference.q_rad,
