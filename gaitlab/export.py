@@ -24,7 +24,7 @@ from gaitlab.checks.result import GaitReport
 from gaitlab.checks.simulation import SurvivalRequirement, simulation_checks, table_file_report
 from gaitlab.contact import planned_contact
 from gaitlab.executor import Executor, LocalExecutor, Progress
-from gaitlab.files import write_atomically
+from gaitlab.files import OutputClaims, write_atomically
 from gaitlab.motion.load import is_keyframe_file
 from gaitlab.phases.load import load_gait
 from gaitlab.phases.trajectory import phase_start_times_s
@@ -214,6 +214,12 @@ def _written(encoded: Encoded, out_dir: Path) -> ExportResult:
     return ExportResult(encoded.source, tuple(outputs), encoded.report, encoded.seconds)
 
 
+def _claimed(encoded: Encoded, out_dir: Path, claims: OutputClaims) -> ExportResult | InputError:
+    """Write a worker's files, or refuse them all when one was already written from another source."""
+    refusals = [claims.refusal(out_dir / name, encoded.source) for name, _ in encoded.files]
+    return next((r for r in refusals if r is not None), None) or _written(encoded, out_dir)
+
+
 def export_one(
     source: Path, out_dir: Path, formats: tuple[str, ...], required_margin_m: float | None
 ) -> ExportResult:
@@ -265,8 +271,9 @@ def export_all(
         ExportTask(source, read_source(source), formats, required_margin_m, *simulate) for source in sources
     ]
     results: dict[int, ExportResult | InputError] = {}
+    claims = OutputClaims()
     for index, outcome in (executor or LocalExecutor(jobs)).map_unordered(_job, tasks):
-        results[index] = outcome if isinstance(outcome, InputError) else _written(outcome, out_dir)
+        results[index] = outcome if isinstance(outcome, InputError) else _claimed(outcome, out_dir, claims)
         if progress is not None:
             progress(len(results), len(tasks), results[index])
     return [results[index] for index in range(len(tasks))]
