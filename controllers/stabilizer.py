@@ -21,7 +21,8 @@ whose joints are compliant (low PD gains plus the inverse-dynamics feed-forward)
 - Stepping: in single support, the DCM error predicted at the planned touchdown with the stance CoP
   saturated, e_T = Δp_sat + (e − Δp_sat) exp(ω T), beyond what the next double support absorbs moves
   the swing foot's landing by the excess (rate- and range-limited, never closer to the stance foot
-  than a minimum width), and beyond a second bound the foot goes down early.
+  than a minimum width), and beyond a second bound the foot goes down early (judged on the change
+  the step can make after the minimum width: toward the stance side there is little to make).
 
 Foot offsets: each foot j has a horizontal offset o_j from its planned position (the plan's world
 axes) and a vertical one z_j; the pelvis follows the planned load, o_c = (1 − s) o_L + s o_R, so a
@@ -164,6 +165,10 @@ DCM_ERROR = STATE.add(2)
 """Last blended DCM error in the plan's world axes [m] (for logs)."""
 LOADED = STATE.add(2)
 """The feet the DCM blend and the ankles work with this period."""
+WANTED_RIGHT_SHARE = STATE.add()
+"""Output: the load split the law wants, the right foot's share of the weight."""
+BOTH_DOWN = STATE.add()
+"""Output: both feet are planned down or have landed (the load split applies)."""
 
 MEASURED = Layout()
 """What the law reads each period, measured."""
@@ -288,6 +293,8 @@ def update(g: np.ndarray, s: np.ndarray, m: np.ndarray, plan: np.ndarray, k: int
         moved = target_share - share
         dpx, dpy = dpx - moved * segment_x, dpy - moved * segment_y
     ankles(g, s, p, dpx, dpy)
+    s[WANTED_RIGHT_SHARE] = target_share
+    s[BOTH_DOWN] = 1.0 if both_down else 0.0
     load_split(g, s, m, target_share, both_down and trusted)
     touchdown(g, s, m, p, trusted)
     if p[PLAN_CONTACT] != p[PLAN_CONTACT + 1]:
@@ -453,8 +460,6 @@ def step(g: np.ndarray, s: np.ndarray, p: np.ndarray) -> None:
     shift_x, shift_y = c * ox + sn * oy, -sn * ox + c * oy
     target_x = _step_target(g, fx, p[PLAN_COP + 2 * stance], 0, grow, shift_x)
     target_y = _step_target(g, fy, p[PLAN_COP + 2 * stance + 1], 1, grow, shift_y)
-    recovery = g[STEP_RECOVERY]
-    early = math.hypot(target_x + recovery * shift_x, target_y + recovery * shift_y)
     # never closer to the stance sole than the minimum width (sideways, in its heading frame)
     side = 1.0 if swing == 0 else -1.0
     dx = p[PLAN_LANDING + 3 * swing] - p[PLAN_SOLE_POSITION + 3 * stance]
@@ -462,6 +467,10 @@ def step(g: np.ndarray, s: np.ndarray, p: np.ndarray) -> None:
     landing_y = -sn * dx + c * dy
     if side * (landing_y + target_y) < g[MIN_STEP_WIDTH]:
         target_y = side * g[MIN_STEP_WIDTH] - landing_y
+    # going down early helps only with the change of landing the step can make (not toward the
+    # stance side beyond the minimum width: a foot put down there carries nothing)
+    recovery = g[STEP_RECOVERY]
+    early = math.hypot(target_x + recovery * shift_x, target_y + recovery * shift_y)
     goal_x = ox + c * target_x - sn * target_y
     goal_y = oy + sn * target_x + c * target_y
     # smoothly, to arrive shortly before the planned touchdown, and never faster than the rate
@@ -504,6 +513,16 @@ class Stabilizer:
     def landed(self) -> tuple[bool, bool]:
         """Each swinging foot met the ground early and is held where it met it."""
         return bool(self.state[LANDED]), bool(self.state[LANDED + 1])
+
+    @property
+    def wanted_right_share(self) -> float:
+        """The load split the law wants: the right foot's share of the weight."""
+        return float(self.state[WANTED_RIGHT_SHARE])
+
+    @property
+    def both_down(self) -> bool:
+        """Both feet are planned down or have landed (the load split applies)."""
+        return bool(self.state[BOTH_DOWN])
 
     @property
     def lowering(self) -> tuple[bool, bool]:

@@ -5,8 +5,9 @@ It checks the sensors the stabilizer reads (a corner force that is not finite, n
 `max_tilt_rate_rad_s`, is a fault: the corrections fade out over `fault_fade_s` and stay off, the
 gains return to robot.yaml's stiff ones, with a latched warning), updates the attitude estimator and
 the measured kinematics, runs `controllers.stabilizer`, and writes the corrections into the row's
-q_d (each sole's offset through its leg's Jacobian) and feed-forward torque (the ankle torques and the
-joints' Coulomb friction along the planned motion; the table's feed-forward has the viscous part).
+q_d (each sole's offset through its leg's Jacobian) and feed-forward torque (the ankle torques, the
+stabilizer's change of the load split as leg force, `controllers.load_transfer`, and the joints'
+Coulomb friction along the planned motion; the table's feed-forward has the viscous part).
 
 While it runs, the leg joints play with compliant gains, kp = I ω², kd = 2 ζ I ω with I = 1/(M⁻¹)_ii
 of the leg hanging from the torso (`compliant_gains`): low enough that the loop stays stable with
@@ -28,6 +29,13 @@ import pinocchio as pin
 
 from controllers import stabilizer as law
 from controllers.compiled import Layout, compiled
+from controllers.load_transfer import (
+    CHANGE,
+    LOAD_TRANSFER,
+    LoadTransfer,
+    leg_torque_of_sole_force_Nm,
+    update_load_transfer,
+)
 from controllers.stabilizer import GAINS, MEASURED, ROW, STATE, StabilizerGains
 from runtime.backend import RobotState
 from runtime.balance import kinematics as kin
@@ -68,6 +76,10 @@ SWING_HOLD = LOOP.add(2)
 TWIST = LOOP.add(6)
 SOLVE = LOOP.add(6, 7)
 """Scratch of the 6×6 solves."""
+SOLE_FORCE = LOOP.add(3)
+"""Scratch: the load transfer's extra ground force on a sole, in B [N]."""
+LEG_TORQUE = LOOP.add(6)
+"""Scratch: the leg torques of that force [N·m]."""
 FADE = LOOP.add()
 """Share of the corrections (and of the compliant gains) applied, 1 → 0 after a fault."""
 FAULTED = LOOP.add()
@@ -94,6 +106,7 @@ STUCK_AT, STUCK_END = WORK.add(STUCK.size), WORK.size
 KINEMATICS_AT, KINEMATICS_END = WORK.add(KINEMATICS.size), WORK.size
 PLANNED_AT, PLANNED_END = WORK.add(KINEMATICS.size), WORK.size
 LOOP_AT, LOOP_END = WORK.add(LOOP.size), WORK.size
+LOAD_TRANSFER_AT, LOAD_TRANSFER_END = WORK.add(LOAD_TRANSFER.size), WORK.size
 
 JOINT_ROWS = Layout()
 """Rows of the per-joint array (robot joint order)."""
@@ -178,6 +191,12 @@ class BalanceLoop:
             config.touchdown_force_N, config.liftoff_force_N, block=work[CONTACTS_AT:CONTACTS_END]
         )
         self.stuck = StuckSensors(period_s, config.liftoff_force_N, block=work[STUCK_AT:STUCK_END])
+        self.load_transfer = LoadTransfer(
+            config.load_force_gain,
+            config.load_force_time_constant_s,
+            period_s,
+            block=work[LOAD_TRANSFER_AT:LOAD_TRANSFER_END],
+        )
         self.tree, work[KINEMATICS_AT:KINEMATICS_END] = kinematic_tree(robot)
         work[PLANNED_AT:PLANNED_END] = work[KINEMATICS_AT:KINEMATICS_END]
         loop = work[LOOP_AT:LOOP_END]
@@ -244,6 +263,7 @@ class BalanceLoop:
         self.estimator.reset(state.quat_torso_to_world_wxyz)
         self.contacts.reset()
         self.stuck.reset()
+        self.load_transfer.reset()
         self._loop[SWING_TWIST : SWING_TWIST + 12] = 0.0
         self._loop[SWING_HOLD : SWING_HOLD + 2] = 0.0
         self._reset_gains()
@@ -293,6 +313,13 @@ def tick(
     if turned != 0.0:
         law.rotate_offsets(state, turned)
     law.update(work[GAINS_AT:GAINS_END], state, work[MEASURED_AT:MEASURED_END], plan, k)
+    update_load_transfer(
+        work[LOAD_TRANSFER_AT:LOAD_TRANSFER_END],
+        plan[k, law.PLAN_RIGHT_SHARE],
+        state[law.WANTED_RIGHT_SHARE],
+        work[GAINS_AT + law.MASS] * law.GRAVITY_M_S2,
+        state[law.BOTH_DOWN] > 0.0,
+    )
     corrections(work, joints, tree, plan, k, q_d, qd_d)
     q_d += joints[DELTA_Q]
     tau_Nm += joints[DELTA_TAU]
@@ -435,9 +462,18 @@ def corrections(
         hold = loop[SWING_HOLD + j]
         for r in range(6):
             twist[r] += loop[SWING_TWIST + 6 * j + r] * hold
-        solve6(block[kin.JACOBIAN + 36 * j : kin.JACOBIAN + 36 * j + 36], twist, loop[SOLVE : SOLVE + 42])
+        jacobian_flat = block[kin.JACOBIAN + 36 * j : kin.JACOBIAN + 36 * j + 36]
+        solve6(jacobian_flat, twist, loop[SOLVE : SOLVE + 42])
+        jacobian = jacobian_flat.reshape((6, 6))
         for r in range(6):
             delta_q[int(loop[LEG + 6 * j + r])] = twist[r]
+        change = work[LOAD_TRANSFER_AT + CHANGE + j]
+        force = loop[SOLE_FORCE : SOLE_FORCE + 3]
+        force[0], force[1], force[2] = t[6] * change, t[7] * change, t[8] * change  # level z in B
+        leg_torque = loop[LEG_TORQUE : LEG_TORQUE + 6]
+        leg_torque_of_sole_force_Nm(jacobian, force, leg_torque)
+        for r in range(6):
+            delta_tau[int(loop[LEG + 6 * j + r])] += leg_torque[r]
         delta_tau[int(loop[ANKLE + 2 * j])] += state[law.ANKLE_TORQUE + 2 * j]
         delta_tau[int(loop[ANKLE + 2 * j + 1])] += state[law.ANKLE_TORQUE + 2 * j + 1]
 
