@@ -38,8 +38,8 @@ from controllers.kinematic_tree import (
     POSE,
     SUBTREE_MASS,
     SUBTREE_MOMENT,
-    compose,
     forward_kinematics,
+    frame_poses,
     pose_row,
     tree_of,
 )
@@ -135,19 +135,7 @@ def gravity_torque(
         tree[0, SUBTREE_MOMENT + 1] / total,
         tree[0, SUBTREE_MOMENT + 2] / total,
     )
-    flat = block.reshape((1, block.size))
-    for j in range(2):
-        compose(
-            tree,
-            int(block[SOLE_PARENT + j]),
-            POSE,
-            flat,
-            0,
-            SOLE_PLACEMENT + 12 * j,
-            flat,
-            0,
-            SOLE_POSE + 12 * j,
-        )
+    frame_poses(tree, block, SOLE_PARENT, SOLE_PLACEMENT, SOLE_POSE, 2)
     left, right = SOLE_POSE, SOLE_POSE + 12
     nLx, nLy, nLz = block[left + 2], block[left + 6], block[left + 10]
     nRx, nRy, nRz = block[right + 2], block[right + 6], block[right + 10]

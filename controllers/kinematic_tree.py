@@ -124,3 +124,16 @@ def forward_kinematics(tree: np.ndarray, q_rad: np.ndarray, qd_rad_s: np.ndarray
             for r in range(3):
                 spin = tree[i, POSE + 4 * r + axis] * rate if axis >= 0 else 0.0
                 tree[i, OMEGA + r] = tree[parent, OMEGA + r] + spin
+
+
+@compiled
+def frame_poses(
+    tree: np.ndarray, block: np.ndarray, parents: int, placements: int, poses: int, count: int
+) -> None:
+    """The poses in the root frame of `count` frames fixed to joints into `block` from offset `poses`
+    ((3, 4) [R | p] each, row-major), from their parent joints' tree rows at `parents` and their
+    placements in those joints' frames at `placements`, and the tree's POSE."""
+    flat = block.reshape((1, block.size))
+    for j in range(count):
+        parent = int(block[parents + j])
+        compose(tree, parent, POSE, flat, 0, placements + 12 * j, flat, 0, poses + 12 * j)

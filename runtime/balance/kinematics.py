@@ -25,8 +25,8 @@ from controllers.kinematic_tree import (
     OMEGA,
     POSE,
     VELOCITY,
-    compose,
     forward_kinematics,
+    frame_poses,
     point_velocity,
     pose_row,
     tree_of,
@@ -74,19 +74,7 @@ def kinematic_tree(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
 @compiled
 def sole_poses(tree: np.ndarray, block: np.ndarray) -> None:
     """Each sole's pose in B from the tree's POSE into the block's SOLE_POSE."""
-    flat = block.reshape((1, block.size))
-    for j in range(2):
-        compose(
-            tree,
-            int(block[SOLE_PARENT + j]),
-            POSE,
-            flat,
-            0,
-            SOLE_PLACEMENT + 12 * j,
-            flat,
-            0,
-            SOLE_POSE + 12 * j,
-        )
+    frame_poses(tree, block, SOLE_PARENT, SOLE_PLACEMENT, SOLE_POSE, 2)
 
 
 @compiled
