@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from controllers import stabilizer as law
 from runtime.table import JointTable
 
 SOLE_KEYS = ("transform_left_sole_to_world", "transform_right_sole_to_world")
@@ -68,6 +69,10 @@ class BalancePlan:
 
     def __len__(self) -> int:
         return len(self.contact)
+
+    def packed(self) -> np.ndarray:
+        """(n, ROW.size): each row as the compiled stabilizer reads it (`controllers.stabilizer.ROW`)."""
+        return law.pack_rows(len(self), {name: getattr(self, name) for name in law.ROW_FIELDS})
 
 
 def _table_plan(table: JointTable, period_s: float, frame_yaw_rad: float) -> dict[str, np.ndarray]:

@@ -17,12 +17,15 @@ def test_leg_torque_of_a_sole_force_is_the_inverse_dynamics_of_that_force(tulip:
     rest at the origin (the frame the measured kinematics work in), at random postures and forces."""
     rng = np.random.default_rng(3)
     kinematics = MeasuredKinematics(tulip)
-    model, data = kinematics.model, kinematics.data
+    model = tulip.pinocchio_floating_base
+    data = model.createData()
     out = np.zeros(6)
     for _ in range(5):
         q_rad = tulip.q_standing_rad + rng.uniform(-0.2, 0.2, tulip.nq)
         kinematics.update(q_rad, np.zeros(tulip.nq))
-        q = kinematics.q.copy()
+        q = pin.neutral(model)
+        for i, name in enumerate(tulip.joint_names):
+            q[model.joints[model.getJointId(name)].idx_q] = q_rad[i]
         zero = np.zeros(model.nv)
         for j, side in enumerate(SIDES):
             force_N = rng.uniform(-100.0, 100.0, 3)
