@@ -7,6 +7,7 @@ commands, so `gaitlab --help` starts fast.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Callable, Sequence
 
@@ -77,6 +78,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SystemExit as exit_:
         return int(exit_.code or 0)
     run: Callable[[argparse.Namespace], int] = args.run
+    os.environ.setdefault("MUJOCO_GL", "egl")  # offscreen rendering (no command opens a MuJoCo window),
+    # chosen before the command's first `import mujoco` fixes the backend for the process
     try:
         return run(args)
     except (GaitlabError, GaitlabRuntimeError) as error:
