@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import os
 import shutil
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
+from filelock import FileLock
 
 from runtime.robot.model import Robot, load_robot
 from tests.paths import REPOSITORY, ROBOTS
@@ -25,15 +28,33 @@ def robot_copy(tmp_path: Path) -> Path:
     return folder
 
 
-@pytest.fixture(scope="session")
-def exported_tables(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """Every shipped gait of TULip exported once per test session."""
+def built_once(factory: pytest.TempPathFactory, name: str, build: Callable[[Path], None]) -> Path:
+    """Folder `name`, filled by `build` once per test run: under `pytest -n` the first worker that
+    asks builds it and the others wait for it and share it (read-only)."""
+    root = factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        root = root.parent  # the run's folder, shared by its workers
+    folder, done = root / name, root / f"{name}.done"
+    with FileLock(root / f"{name}.lock"):
+        if not done.exists():
+            shutil.rmtree(folder, ignore_errors=True)  # left by a build that failed part-way
+            folder.mkdir()
+            build(folder)
+            done.touch()
+    return folder
+
+
+def _export_shipped(out: Path) -> None:
     from gaitlab.export import ExportResult, export_all, gait_files
 
-    out = tmp_path_factory.mktemp("tables")
     results = export_all(gait_files([REPOSITORY / "gaits" / "tulip"]), out, ("npz",), jobs=2)
     assert all(isinstance(r, ExportResult) and r.report.passed for r in results)
-    return out
+
+
+@pytest.fixture(scope="session")
+def exported_tables(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """Every shipped gait of TULip exported once per test run (shared by the workers: do not write)."""
+    return built_once(tmp_path_factory, "tables", _export_shipped)
 
 
 @pytest.fixture(scope="session")
@@ -49,14 +70,15 @@ def soccer_tables(exported_tables: Path, tmp_path_factory: pytest.TempPathFactor
         gaits_to_retime,
     )
 
-    out = tmp_path_factory.mktemp("soccer_tables")
-    static = gaits_to_retime(exported_tables)
-    dynamic = [gait for gait in (*RETIMED_GAITS, *DYNAMIC_ONLY_GAITS) if gait not in static]
-    dynamic = [gait for gait in dynamic if (exported_tables / f"{gait}{DYNAMIC}.table.npz").is_file()]
-    if static:
-        files = gait_sources(REPOSITORY / "gaits" / "tulip", static)
-        done = run_gaitlab("retime", *map(str, files), "--out", str(out), timeout_s=600)
-        assert done.returncode == 0, done.stderr[-3000:]
-    for name in (*KICKS, "stand", *(gait + DYNAMIC for gait in dynamic)):
-        shutil.copy(exported_tables / f"{name}.table.npz", out)
-    return out
+    def build(out: Path) -> None:
+        static = gaits_to_retime(exported_tables)
+        dynamic = [gait for gait in (*RETIMED_GAITS, *DYNAMIC_ONLY_GAITS) if gait not in static]
+        dynamic = [gait for gait in dynamic if (exported_tables / f"{gait}{DYNAMIC}.table.npz").is_file()]
+        if static:
+            files = gait_sources(REPOSITORY / "gaits" / "tulip", static)
+            done = run_gaitlab("retime", *map(str, files), "--out", str(out), timeout_s=600)
+            assert done.returncode == 0, done.stderr[-3000:]
+        for name in (*KICKS, "stand", *(gait + DYNAMIC for gait in dynamic)):
+            shutil.copy(exported_tables / f"{name}.table.npz", out)
+
+    return built_once(tmp_path_factory, "soccer_tables", build)

@@ -20,16 +20,6 @@ GAITS = REPOSITORY / "gaits" / "tulip"
 DOCS = REPOSITORY / "docs"
 
 
-@pytest.fixture(scope="module")
-def exported(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    out = tmp_path_factory.mktemp("tables")
-    assert (
-        main(["export", str(GAITS), "--out", str(out), "--jobs", "2", "--format", "npz,csv", "--no-progress"])
-        == 0
-    )
-    return out
-
-
 def test_every_shipped_gait_passes_every_check(capsys: pytest.CaptureFixture[str]) -> None:
     code = main(["check", str(GAITS), "--no-progress"])
     out = capsys.readouterr().out
@@ -39,9 +29,9 @@ def test_every_shipped_gait_passes_every_check(capsys: pytest.CaptureFixture[str
     assert f"{count} of {count} gaits pass every check" in out
 
 
-def test_tables_read_back_with_numpy_alone(exported: Path) -> None:
+def test_tables_read_back_with_numpy_alone(exported_tables: Path) -> None:
     for source in GAITS.glob("*.yaml"):
-        path = exported / f"{source.stem}.table.npz"
+        path = exported_tables / f"{source.stem}.table.npz"
         with np.load(path, allow_pickle=False) as archive:
             metadata = json.loads(archive["metadata"].tobytes())
             assert set(archive.files) == set(COLUMNS) | {"metadata"}
@@ -51,7 +41,6 @@ def test_tables_read_back_with_numpy_alone(exported: Path) -> None:
         assert metadata["rate_hz"] == 1000.0 and metadata["source_sha256"]
         table = read_table(path)
         assert np.all(np.isfinite(table.arrays["q_desired_rad"]))
-        assert (exported / f"{source.stem}.table.csv").stat().st_size > 0
 
 
 def archive_time(path: Path) -> np.ndarray:
@@ -59,15 +48,20 @@ def archive_time(path: Path) -> np.ndarray:
         return archive["time_s"]
 
 
-def test_export_is_deterministic(exported: Path, tmp_path: Path) -> None:
-    assert main(["export", str(GAITS / "kick_right.yaml"), "--out", str(tmp_path), "--no-progress"]) == 0
+def test_export_is_deterministic_and_writes_csv_beside(exported_tables: Path, tmp_path: Path) -> None:
+    source = GAITS / "kick_right.yaml"
+    assert main(["export", str(source), "--out", str(tmp_path), "--format", "npz,csv", "--no-progress"]) == 0
     assert (tmp_path / "kick_right.table.npz").read_bytes() == (
-        exported / "kick_right.table.npz"
+        exported_tables / "kick_right.table.npz"
     ).read_bytes()
+    csv = np.loadtxt(
+        tmp_path / "kick_right.table.csv", delimiter=",", skiprows=2
+    )  # the metadata comment, the header
+    assert csv.shape[0] == len(archive_time(tmp_path / "kick_right.table.npz"))
 
 
-def test_table_metadata_carries_the_net_displacement(exported: Path) -> None:
-    table = read_table(exported / "walk_forward.table.npz")
+def test_table_metadata_carries_the_net_displacement(exported_tables: Path) -> None:
+    table = read_table(exported_tables / "walk_forward.table.npz")
     assert table.metadata["net_displacement"]["dx_m"] == pytest.approx(1.1)
     assert table.metadata["robot"] == "tulip"
 

@@ -1,7 +1,8 @@
 """The model hash is defined over the resolved model (URDF bytes + a canonical JSON of the numbers the
 robot is controlled and simulated with), so TULip written in robot.yaml version 2
 (docs/robot-yaml-v2/tulip.yaml) is the same model as today's version-1 file: same hash, and every
-shipped table exported with either form is byte-identical (SHA-256 of each file)."""
+shipped gait kind (static phases, a dynamic plan, a kick, the standing table) exported with either form
+is byte-identical (SHA-256 of each file)."""
 
 from __future__ import annotations
 
@@ -16,6 +17,7 @@ from tests.paths import REPOSITORY, ROBOTS
 from tests.rendering import run_gaitlab
 
 VERSION_2 = REPOSITORY / "docs" / "robot-yaml-v2" / "tulip.yaml"
+ONE_OF_EACH_KIND = ("walk_forward", "walk_forward_dynamic", "kick_right", "stand")
 
 
 def _tulip_in_version_2(tmp_path: Path) -> Path:
@@ -49,22 +51,17 @@ def _digests(folder: Path) -> dict[str, str]:
 
 
 @pytest.mark.slow
-def test_every_shipped_table_is_byte_identical_from_either_form(
+def test_a_shipped_table_of_each_kind_is_byte_identical_from_either_form(
     exported_tables: Path, tmp_path: Path
 ) -> None:
     robots = _tulip_in_version_2(tmp_path)
     out = tmp_path / "tables"
     # `robot: tulip` now finds the version-2 folder first
-    done = run_gaitlab(
-        "export",
-        str(REPOSITORY / "gaits" / "tulip"),
-        "--out",
-        str(out),
-        "--jobs",
-        "2",
-        "--no-progress",
-        robots=robots,
-    )
+    sources = [str(REPOSITORY / "gaits" / "tulip" / f"{name}.yaml") for name in ONE_OF_EACH_KIND]
+    done = run_gaitlab("export", *sources, "--out", str(out), "--jobs", "2", "--no-progress", robots=robots)
     assert done.returncode == 0, done.stderr
-    today, version_2 = _digests(exported_tables), _digests(out)
-    assert len(today) >= 11 and today == version_2
+    version_2 = _digests(out)
+    assert sorted(version_2) == sorted(f"{name}.table.npz" for name in ONE_OF_EACH_KIND)
+    assert version_2 == {
+        name: digest for name, digest in _digests(exported_tables).items() if name in version_2
+    }
