@@ -36,7 +36,8 @@ typecheck: setup
 	$(BIN)/mypy gaitlab controllers runtime
 
 # Two workers: the suite is CPU-bound, and CI has 2 cores (pytest alone runs it serially). Tests marked
-# xdist_group("ray") run on one worker, one at a time.
+# xdist_group("ray") run on one worker, one at a time; the tests of a module that share a module-scoped
+# fixture run on one worker too (tests/conftest.py), so that the fixture is built once.
 unit: setup $(SYSTEM_STAMP)
 	$(BIN)/python -m pytest -q -n 2 --dist loadgroup
 

@@ -82,3 +82,15 @@ def soccer_tables(exported_tables: Path, tmp_path_factory: pytest.TempPathFactor
             shutil.copy(exported_tables / f"{name}.table.npz", out)
 
     return built_once(tmp_path_factory, "soccer_tables", build)
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Under `pytest -n --dist loadgroup`, the tests of a module that use one of its module-scoped
+    fixtures go to one worker (a group named after the module), so that the fixture is built once
+    per run and not once per worker; tests already in a group keep it."""
+    for item in items:
+        if item.get_closest_marker("xdist_group") or not isinstance(item, pytest.Function):
+            continue
+        definitions = item._fixtureinfo.name2fixturedefs.values()
+        if any(chain[-1].scope == "module" for chain in definitions):
+            item.add_marker(pytest.mark.xdist_group(item.module.__name__))
