@@ -22,9 +22,7 @@ whose joints are compliant (low PD gains plus the inverse-dynamics feed-forward)
   saturated, e_T = Δp_sat + (e − Δp_sat) exp(ω T), beyond what the next double support absorbs moves
   the swing foot's landing by the excess (rate- and range-limited, never closer to the stance foot
   than a minimum width), and beyond a second bound the foot goes down early (judged on the change
-  the step can make after the minimum width: toward the stance side there is little to make): its
-  descent is re-planned then, a cubic from the foot's commanded height and vertical speed that
-  arrives on the ground at rest.
+  the step can make after the minimum width: toward the stance side there is little to make).
 
 Foot offsets: each foot j has a horizontal offset o_j from its planned position (the plan's world
 axes) and a vertical one z_j; the pelvis follows the planned load, o_c = (1 − s) o_L + s o_R, so a
@@ -55,9 +53,6 @@ LIFTED_M = 0.005
 """A swinging foot's landing moves only while it is planned this high above the ground [m]."""
 ARRIVE_BEFORE_S = 0.05
 """A moved landing is reached this long before the planned touchdown [s]."""
-LANDING_DEPTH_M = 0.005
-"""A descent re-planned to go down early ends at rest this far below the landing's planned height,
-so that the foot meets the ground slowly but surely [m]."""
 
 
 @dataclass(frozen=True)
@@ -96,8 +91,8 @@ class StabilizerGains:
     """Closest a landing may come to the stance sole sideways, centre to centre [m]."""
     early_landing_m: float
     """Predicted excess DCM error beyond which the swinging foot goes down at once [m]."""
-    capture_step_time_s: float
-    """Longest time the swing re-planned then takes to the ground [s]."""
+    early_landing_rate_m_s: float
+    """Speed at which it goes down then [m/s]."""
     trusted_load_share: float
     """The foot sensors steer the load split and the touchdown only while the two feet read at least
     this share of the robot's weight (a load on a sole's edge between the corner sensors is unseen)."""
@@ -132,7 +127,7 @@ STEP_RECOVERY = GAINS.add()
 STEP_RATE = GAINS.add()
 MIN_STEP_WIDTH = GAINS.add()
 EARLY_LANDING = GAINS.add()
-CAPTURE_STEP_TIME = GAINS.add()
+EARLY_LANDING_RATE = GAINS.add()
 TRUSTED_LOAD_SHARE = GAINS.add()
 CONTACT_FORCE = GAINS.add()
 DT = GAINS.add()
@@ -160,14 +155,6 @@ LOWERING = STATE.add(2)
 """The swinging foot is being put down early (stepping)."""
 AIRBORNE = STATE.add(2)
 """How long the foot has felt no ground during its swing [s]."""
-COMMANDED_HEIGHT = STATE.add(2)
-"""Each swinging foot's last commanded height: planned plus its vertical offset [m]."""
-CAPTURE_HEIGHT = STATE.add(2)
-"""The descent re-planned to go down early: its commanded sole height, plan's world frame [m]."""
-CAPTURE_RATE = STATE.add(2)
-"""Its vertical speed [m/s]."""
-CAPTURE_LEFT = STATE.add(2)
-"""Time left until it is at rest on the ground [s]."""
 ANKLE_TORQUE = STATE.add(2, 2)
 """Output: the ankle torques (pitch, roll) per foot [N·m]."""
 SOLE_OFFSET = STATE.add(2, 3)
@@ -452,14 +439,10 @@ def _step_target(g: np.ndarray, value: float, cop: float, axis: int, grow: float
 
 @compiled
 def step(g: np.ndarray, s: np.ndarray, p: np.ndarray) -> None:
-    """Move the swinging foot's landing by the DCM error the ankles will not absorb by then; beyond
-    `early_landing_m` re-plan its descent to go down at once (`capture_descent`)."""
+    """Move the swinging foot's landing by the DCM error the ankles will not absorb by then."""
     dt = g[DT]
     stance = 0 if p[PLAN_CONTACT] > 0.0 else 1
     swing = 1 - stance
-    # the commanded height, for the swing's vertical speed when its descent is re-planned
-    last_z = s[COMMANDED_HEIGHT + swing]
-    s[COMMANDED_HEIGHT + swing] = p[PLAN_SOLE_POSITION + 3 * swing + 2] + s[HEIGHT + swing]
     if (
         s[LANDED + swing] > 0.0
         or s[AIRBORNE + swing] <= 0.0
@@ -484,6 +467,10 @@ def step(g: np.ndarray, s: np.ndarray, p: np.ndarray) -> None:
     landing_y = -sn * dx + c * dy
     if side * (landing_y + target_y) < g[MIN_STEP_WIDTH]:
         target_y = side * g[MIN_STEP_WIDTH] - landing_y
+    # going down early helps only with the change of landing the step can make (not toward the
+    # stance side beyond the minimum width: a foot put down there carries nothing)
+    recovery = g[STEP_RECOVERY]
+    early = math.hypot(target_x + recovery * shift_x, target_y + recovery * shift_y)
     goal_x = ox + c * target_x - sn * target_y
     goal_y = oy + sn * target_x + c * target_y
     # smoothly, to arrive shortly before the planned touchdown, and never faster than the rate
@@ -493,47 +480,10 @@ def step(g: np.ndarray, s: np.ndarray, p: np.ndarray) -> None:
         distance = abs(goal - s[at])
         rate = min(g[STEP_RATE] * dt, distance * dt / left)
         s[at] = _toward(s[at], goal, rate)
-    if s[LOWERING + swing] <= 0.0:
-        # going down early helps only with the change of landing the step can make (not toward the
-        # stance side beyond the minimum width: a foot put down there carries nothing)
-        recovery = g[STEP_RECOVERY]
-        if math.hypot(target_x + recovery * shift_x, target_y + recovery * shift_y) <= g[EARLY_LANDING]:
-            return
+    if early > g[EARLY_LANDING]:
         s[LOWERING + swing] = 1.0
-        s[CAPTURE_LEFT + swing] = min(g[CAPTURE_STEP_TIME], max(p[PLAN_TIME_TO_TOUCHDOWN + swing], dt))
-        s[CAPTURE_HEIGHT + swing] = s[COMMANDED_HEIGHT + swing]
-        s[CAPTURE_RATE + swing] = (s[COMMANDED_HEIGHT + swing] - last_z) / dt
-    capture_descent(g, s, p, swing, p[PLAN_LANDING + 3 * swing + 2] - LANDING_DEPTH_M)
-
-
-@compiled
-def hermite_to_rest(
-    start: float, speed: float, end: float, duration_s: float, t_s: float
-) -> tuple[float, float]:
-    """Position and velocity at `t_s` of the cubic from `start` at `speed` to `end` at rest after
-    `duration_s` (at `end`, at rest, from then on) [m], [m/s]."""
-    if t_s >= duration_s:
-        return end, 0.0
-    u = t_s / duration_s
-    u2, u3 = u * u, u * u * u
-    position = (2.0 * u3 - 3.0 * u2 + 1.0) * start + (u3 - 2.0 * u2 + u) * duration_s * speed
-    position += (3.0 * u2 - 2.0 * u3) * end
-    velocity = (6.0 * u2 - 6.0 * u) * (start - end) / duration_s + (3.0 * u2 - 4.0 * u + 1.0) * speed
-    return position, velocity
-
-
-@compiled
-def capture_descent(g: np.ndarray, s: np.ndarray, p: np.ndarray, swing: int, landing_z_m: float) -> None:
-    """One period of the swing's descent re-planned to go down early (the capture step of NimbRo's
-    and B-Human's walks): from the commanded height and vertical speed, a cubic to `landing_z_m`
-    (the plan's world frame) arriving at rest when `CAPTURE_LEFT` runs out, written into the
-    foot's vertical offset from its planned height."""
-    dt = g[DT]
-    left = s[CAPTURE_LEFT + swing]
-    height, rate = hermite_to_rest(s[CAPTURE_HEIGHT + swing], s[CAPTURE_RATE + swing], landing_z_m, left, dt)
-    s[CAPTURE_HEIGHT + swing], s[CAPTURE_RATE + swing] = height, rate
-    s[CAPTURE_LEFT + swing] = max(left - dt, 0.0)
-    s[HEIGHT + swing] = height - p[PLAN_SOLE_POSITION + 3 * swing + 2]
+    if s[LOWERING + swing] > 0.0:
+        s[HEIGHT + swing] -= g[EARLY_LANDING_RATE] * dt
 
 
 class Stabilizer:

@@ -117,7 +117,7 @@ stabilizer:
   step_rate_m_s: 1.0
   min_step_width_m: 0.12
   early_landing_m: 0.05
-  capture_step_time_s: 0.15
+  early_landing_rate_m_s: 0.3
   load_force_gain: 1.0
   load_force_time_constant_s: 0.03
   trusted_load_share: 0.7

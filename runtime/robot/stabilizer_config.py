@@ -53,9 +53,7 @@ class StabilizerConfig(StrictModel):
     early_landing_m: PositiveReal = Field(
         description="Predicted DCM excess beyond which the swinging foot goes down at once [m]."
     )
-    capture_step_time_s: PositiveReal = Field(
-        description="Longest time the swing re-planned then takes to the ground, arriving at rest [s]."
-    )
+    early_landing_rate_m_s: NonNegativeReal = Field(description="Speed at which it goes down then [m/s].")
     load_force_gain: Annotated[Real, Field(ge=0, le=1)] = Field(
         description="Share of the stabilizer's change of the load split applied as leg force, "
         "Δτ = −J^T ΔF, besides the leg-length difference (0: leg length only)."

@@ -4,18 +4,9 @@ miss part of the weight."""
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
 
-from controllers.stabilizer import (
-    GRAVITY_M_S2,
-    LANDING_DEPTH_M,
-    PlanRow,
-    Stabilizer,
-    StabilizerGains,
-    hermite_to_rest,
-)
+from controllers.stabilizer import GRAVITY_M_S2, PlanRow, Stabilizer, StabilizerGains
 
 PERIOD_S = 0.001
 MASS_KG = 30.0
@@ -38,7 +29,7 @@ GAINS = StabilizerGains(
     step_rate_m_s=1.0,
     min_step_width_m=0.12,
     early_landing_m=0.05,
-    capture_step_time_s=0.12,
+    early_landing_rate_m_s=0.3,
     trusted_load_share=0.7,
     contact_force_N=15.0,
 )
@@ -151,61 +142,3 @@ def test_the_swinging_foot_goes_down_early_only_for_a_landing_change_it_can_make
             row,
         )
         assert stabilizer.lowering[1] is lowers, error_m
-
-
-def test_the_cubic_to_rest_meets_its_boundary_conditions_and_is_the_cubic_through_them() -> None:
-    """`hermite_to_rest` against the cubic a + b t + c t² + d t³ solved from its four conditions
-    (position and velocity at the start, position and zero velocity at the end)."""
-    start, speed, end, duration = 0.03, -0.4, -0.01, 0.12
-    conditions = np.array(
-        [
-            [1.0, 0.0, 0.0, 0.0],
-            [0.0, 1.0, 0.0, 0.0],
-            [1.0, duration, duration**2, duration**3],
-            [0.0, 1.0, 2.0 * duration, 3.0 * duration**2],
-        ]
-    )
-    a, b, c, d = np.linalg.solve(conditions, [start, speed, end, 0.0])
-    for t in np.linspace(0.0, duration, 13):
-        position, velocity = hermite_to_rest(start, speed, end, duration, t)
-        assert abs(position - (a + b * t + c * t**2 + d * t**3)) < 1e-12, t
-        assert abs(velocity - (b + 2.0 * c * t + 3.0 * d * t**2)) < 1e-12, t
-    assert hermite_to_rest(start, speed, end, duration, 0.0) == (start, speed)
-    assert hermite_to_rest(start, speed, end, duration, duration + 0.01) == (end, 0.0)
-
-
-def test_a_descent_re_planned_at_a_push_lands_at_rest_where_the_step_asks() -> None:
-    """A sideways DCM error toward the swing side puts the foot down early: its commanded height
-    (planned plus its vertical offset) starts from where and how fast it was commanded, follows one
-    cubic to `LANDING_DEPTH_M` below the planned landing height and arrives there at rest after
-    `capture_step_time_s` (the planned touchdown being later)."""
-    width_m = GAINS.min_step_width_m + 0.03
-    weight = MASS_KG * GRAVITY_M_S2
-    stabilizer = Stabilizer(GAINS, PERIOD_S)
-    row = replace(_swing_row(width_m), time_to_touchdown_s=np.array([0.0, 0.3]))
-    pushed = row.com_in_sole_m.copy()
-    pushed[:, 1] -= 0.2  # toward the swing side: the foot goes down at once
-
-    def update(com: np.ndarray) -> None:
-        forces = np.array([weight, 0.0])
-        stabilizer.update(
-            com, np.zeros((2, 2)), np.zeros(2), np.array([0.0, -width_m]), forces, (True, False), row
-        )
-
-    for _ in range(10):  # swinging as planned
-        update(row.com_in_sole_m)
-        assert not stabilizer.lowering[1]
-    duration = GAINS.capture_step_time_s
-    steps = round(duration / PERIOD_S)
-    heights = []
-    for _ in range(steps + 20):
-        update(pushed)
-        assert stabilizer.lowering[1]
-        heights.append(row.sole_position_m[1, 2] + stabilizer.height_m[1])
-    start, landing = row.sole_position_m[1, 2], row.landing_position_m[1, 2] - LANDING_DEPTH_M
-    # from the planned height at rest (the plan's row does not move here) along one cubic
-    for i in range(steps):
-        expected = hermite_to_rest(start, 0.0, landing, duration, (i + 1) * PERIOD_S)[0]
-        assert abs(heights[i] - expected) < 1e-12, i
-    assert np.all(np.abs(np.array(heights[steps - 1 :]) - landing) < 1e-12)
-    assert np.all(np.diff(heights[:steps]) < 0.0)  # down all along, never below the landing
