@@ -17,16 +17,21 @@ import numpy as np
 from runtime.errors import InputError
 
 if TYPE_CHECKING:
+    import mujoco
+
+    from gaitlab.getup_rollout import LyingPose
     from gaitlab.motion.checks import MotionAnalysis
     from gaitlab.motion.load import Motion
     from runtime.robot.model import Robot
     from runtime.sim.getup_run import GetUpRun
+    from runtime.table import JointTable
 
 
 @dataclass(frozen=True)
 class Parameter:
     """One searched number: `keyframe` index, what it sets (`duration_s`, `torso_pitch` [deg] of the
-    planned torso orientation, or a symmetric joint [deg]), range."""
+    planned torso orientation, a symmetric joint [deg], or one side's joint by its full name, `left_knee`
+    [deg]), range."""
 
     keyframe: int
     what: str
@@ -314,12 +319,195 @@ FACE_DOWN_STOOP = Template(
     ),
 )
 
+FACE_DOWN_WALK_IN = Template(
+    name="getup_face_down",
+    starts_from="face_down",
+    start="FACE_DOWN",
+    keyframes=(
+        {"name": "lying", "torso_rpy_deg": [0, 90, 0], "contacts": ["torso", *FEET]},
+        {
+            "name": "knees under the chest",
+            "symmetric_deg": {"hip_pitch": -135, "knee": 150, "ankle_pitch": 0, "shoulder_pitch": 0},
+            "torso_rpy_deg": [0, 110, 0],
+            "contacts": ["torso", "head", "left_shank", "right_shank"],
+        },
+        {
+            "name": "pike",
+            "symmetric_deg": {"hip_pitch": -135, "knee": 0, "ankle_pitch": 15, "shoulder_pitch": -90},
+            "torso_rpy_deg": [0, 150, 0],
+            "contacts": ["head", "left_arm", "right_arm", *FEET],
+        },
+        {
+            "name": "left foot up and in",
+            "joints_deg": {"left_hip_pitch": -135, "left_knee": 90, "left_ankle_pitch": 0},
+            "contacts": ["head", "left_arm", "right_arm", "right_foot"],
+        },
+        {
+            "name": "left foot down",
+            "joints_deg": {"left_hip_pitch": -135, "left_knee": 20, "left_ankle_pitch": 15},
+            "contacts": ["head", "left_arm", "right_arm", *FEET],
+        },
+        {
+            "name": "right foot up and in",
+            "joints_deg": {"right_hip_pitch": -135, "right_knee": 90, "right_ankle_pitch": 0},
+            "contacts": ["head", "left_arm", "right_arm", "left_foot"],
+        },
+        {
+            "name": "right foot down",
+            "joints_deg": {"right_hip_pitch": -135, "right_knee": 20, "right_ankle_pitch": 15},
+            "contacts": ["head", "left_arm", "right_arm", *FEET],
+        },
+        {
+            "name": "stoop",
+            "symmetric_deg": {"hip_pitch": -135, "knee": 0, "ankle_pitch": 15, "shoulder_pitch": -100},
+            "torso_rpy_deg": [0, 120, 0],
+            "contacts": ["left_arm", "right_arm", *FEET],
+        },
+        {**STANDING, "tips": True},
+    ),
+    parameters=(
+        Parameter(1, "duration_s", 0.8, 2.0),
+        Parameter(1, "shoulder_pitch", -120, 175),
+        Parameter(1, "ankle_pitch", -60, 40),
+        Parameter(2, "duration_s", 0.4, 1.5),
+        Parameter(2, "hip_pitch", -135, -100),
+        Parameter(2, "knee", 0, 60),
+        Parameter(2, "ankle_pitch", -40, 40),
+        Parameter(2, "shoulder_pitch", -120, 175),
+        Parameter(2, "torso_pitch", 110, 170),
+        Parameter(3, "duration_s", 0.3, 1.2),
+        Parameter(3, "left_knee", 30, 150),
+        Parameter(3, "left_ankle_pitch", -60, 40),
+        Parameter(4, "duration_s", 0.3, 1.2),
+        Parameter(4, "left_knee", 0, 90),
+        Parameter(4, "left_ankle_pitch", -60, 40),
+        Parameter(5, "duration_s", 0.3, 1.2),
+        Parameter(5, "right_knee", 30, 150),
+        Parameter(5, "right_ankle_pitch", -60, 40),
+        Parameter(6, "duration_s", 0.3, 1.2),
+        Parameter(6, "right_knee", 0, 90),
+        Parameter(6, "right_ankle_pitch", -60, 40),
+        Parameter(7, "duration_s", 0.4, 2.0),
+        Parameter(7, "knee", 0, 60),
+        Parameter(7, "ankle_pitch", -40, 40),
+        Parameter(7, "shoulder_pitch", -120, 175),
+        Parameter(7, "torso_pitch", 90, 150),
+        Parameter(8, "duration_s", 0.8, 3.0),
+    ),
+)
+"""Face down: pike on the head and hands, then walk the feet in one at a time (each foot lifted while
+the head, hands and the other foot carry), into the stoop, and lift the torso over the feet."""
+
+FACE_DOWN_ROCK = Template(
+    name="getup_face_down",
+    starts_from="face_down",
+    start="FACE_DOWN",
+    keyframes=(
+        {"name": "lying", "torso_rpy_deg": [0, 90, 0], "contacts": ["torso", *FEET]},
+        {
+            "name": "knees under the chest",
+            "symmetric_deg": {"hip_pitch": -135, "knee": 150, "ankle_pitch": -30, "shoulder_pitch": -90},
+            "torso_rpy_deg": [0, 110, 0],
+            "contacts": ["torso", "head", "left_shank", "right_shank"],
+        },
+        {
+            "name": "push back",
+            "symmetric_deg": {"hip_pitch": -120, "knee": 150, "ankle_pitch": -60, "shoulder_pitch": -60},
+            "torso_rpy_deg": [0, 90, 0],
+            "contacts": ["left_arm", "right_arm", "left_shank", "right_shank", *FEET],
+        },
+        {
+            "name": "throw the torso up, onto the feet",
+            "symmetric_deg": {"hip_pitch": -110, "knee": 150, "ankle_pitch": -60, "shoulder_pitch": 60},
+            "torso_rpy_deg": [0, 40, 0],
+            "contacts": FEET,
+            "tips": True,
+        },
+        {
+            "name": "squat",
+            "symmetric_deg": {"hip_pitch": -110, "knee": 140, "ankle_pitch": -55, "shoulder_pitch": -60},
+            "torso_rpy_deg": [0, 30, 0],
+            "contacts": FEET,
+        },
+        STANDING,
+    ),
+    parameters=(
+        Parameter(1, "duration_s", 0.8, 2.0),
+        Parameter(1, "shoulder_pitch", -120, 175),
+        Parameter(1, "ankle_pitch", -60, 40),
+        Parameter(1, "torso_pitch", 90, 130),
+        Parameter(2, "duration_s", 0.3, 1.5),
+        Parameter(2, "hip_pitch", -135, -60),
+        Parameter(2, "knee", 90, 150),
+        Parameter(2, "ankle_pitch", -60, 40),
+        Parameter(2, "shoulder_pitch", -120, 175),
+        Parameter(2, "torso_pitch", 40, 120),
+        Parameter(3, "duration_s", 0.15, 1.0),
+        Parameter(3, "hip_pitch", -135, -30),
+        Parameter(3, "knee", 90, 150),
+        Parameter(3, "ankle_pitch", -60, 20),
+        Parameter(3, "shoulder_pitch", -120, 175),
+        Parameter(3, "torso_pitch", 0, 90),
+        Parameter(4, "duration_s", 0.2, 1.5),
+        Parameter(4, "hip_pitch", -135, -60),
+        Parameter(4, "knee", 90, 150),
+        Parameter(4, "ankle_pitch", -60, -20),
+        Parameter(4, "shoulder_pitch", -120, 120),
+        Parameter(4, "torso_pitch", 0, 60),
+        Parameter(5, "duration_s", 0.8, 3.0),
+    ),
+)
+"""Face down: knees under the chest, push back onto the shins and feet, then throw the torso up and
+back (hips and arms) so that the momentum carries the CoM back over the feet into a squat."""
+
+FACE_UP_THROW = Template(
+    name="getup_face_up",
+    starts_from="face_up",
+    start="FACE_UP",
+    keyframes=FACE_UP_CRAB.keyframes,
+    parameters=(
+        Parameter(1, "duration_s", 0.6, 1.8),
+        Parameter(3, "duration_s", 0.6, 1.8),
+        Parameter(3, "knee", 90, 150),
+        Parameter(3, "ankle_pitch", -60, -20),
+        Parameter(5, "duration_s", 0.8, 2.0),
+        Parameter(5, "hip_pitch", -20, 30),
+        Parameter(5, "knee", 90, 150),
+        Parameter(5, "shoulder_pitch", 40, 120),
+        Parameter(5, "torso_pitch", -90, -40),
+        Parameter(6, "duration_s", 0.2, 1.5),
+        Parameter(6, "hip_pitch", -80, 30),
+        Parameter(6, "knee", 110, 150),
+        Parameter(6, "ankle_pitch", -60, -30),
+        Parameter(6, "shoulder_pitch", 40, 175),
+        Parameter(6, "torso_pitch", -70, 0),
+        Parameter(7, "duration_s", 0.15, 1.0),
+        Parameter(7, "hip_pitch", -135, -20),
+        Parameter(7, "knee", 110, 150),
+        Parameter(7, "ankle_pitch", -60, -30),
+        Parameter(7, "shoulder_pitch", -120, 175),
+        Parameter(7, "torso_pitch", -40, 40),
+        Parameter(8, "duration_s", 0.15, 1.5),
+        Parameter(8, "hip_pitch", -135, -60),
+        Parameter(8, "knee", 100, 150),
+        Parameter(8, "ankle_pitch", -60, -30),
+        Parameter(8, "shoulder_pitch", -120, 120),
+        Parameter(8, "torso_pitch", 0, 60),
+        Parameter(9, "duration_s", 0.8, 3.0),
+    ),
+)
+"""Face up through the crab, with fast pushes: the throw of the torso and arms forward from the crab is
+what should carry the CoM over the heels."""
+
 TEMPLATES = {
     "face_up": FACE_UP,
     "face_up_crab": FACE_UP_CRAB,
     "face_down": FACE_DOWN,
     "face_down_pike": FACE_DOWN_PIKE,
     "face_down_stoop": FACE_DOWN_STOOP,
+    "face_down_walk_in": FACE_DOWN_WALK_IN,
+    "face_down_rock": FACE_DOWN_ROCK,
+    "face_up_throw": FACE_UP_THROW,
 }
 
 
@@ -364,6 +552,8 @@ def _filled(template: Template, x: np.ndarray, durations_s: dict[int, float]) ->
             frame["duration_s"] = round(float(value), 3)
         elif parameter.what == "torso_pitch":
             frame["torso_rpy_deg"] = [0, round(float(value), 1), 0]
+        elif parameter.what.startswith(("left_", "right_")):
+            frame.setdefault("joints_deg", {})[parameter.what] = round(float(value), 2)
         else:
             frame.setdefault("symmetric_deg", {})[parameter.what] = round(float(value), 2)
     for k, duration in durations_s.items():
@@ -396,30 +586,49 @@ class Evaluation:
     why: str
 
 
-def evaluate(template: Template, x: np.ndarray, seeds: list[int], time_limit_s: float) -> Evaluation:
-    """Tabulate `template` at `x` without torques (PD alone: 0.3 s instead of 17 s for the contact
-    inverse dynamics) and run one get-up trial per seed from `template.start`. Cost per trial: its
-    time / `time_limit_s` if it stood, else 10 + final tilt / π + the share of the table not reached;
-    plus `ASKED_WEIGHT` per motor limit asked beyond 1; 100 when the runtime refuses the table."""
+def search_table(template: Template, x: np.ndarray) -> tuple[JointTable, Robot]:
+    """`template` at `x` tabulated without torques (PD alone: 0.3 s instead of 17 s for the contact
+    inverse dynamics) and validated as the runtime validates it (`InputError` when refused)."""
     from gaitlab.motion.checks import motion_checks
     from gaitlab.motion.load import load_motion
     from gaitlab.motion.table import build_motion_table
+    from runtime.table_validation import validate_table
+
+    source = Path(f"{template.name}.yaml")
+    motion = load_motion(source, keyframe_yaml(template, x).encode())
+    analysis = _without_contacts(motion)
+    table = build_motion_table(analysis, motion_checks(analysis), analysis.contact)
+    validate_table(table, analysis.robot, source, analysis.robot.control_period_s)
+    return table, analysis.robot
+
+
+def _trial_cost(
+    stood: bool, time_s: float | None, time_limit_s: float, tilt_rad: float, progress: float
+) -> float:
+    """One trial's cost: its time / `time_limit_s` if it stood, else 10 + final tilt / π + the share of
+    the table not reached."""
+    if stood and time_s is not None:
+        return time_s / time_limit_s
+    return 10.0 + tilt_rad / math.pi + 1.0 - progress
+
+
+def _refused(error: InputError, trials: int) -> Evaluation:
+    return Evaluation(100.0, 0, trials, math.nan, math.nan, str(error).splitlines()[0][:120])
+
+
+def evaluate(template: Template, x: np.ndarray, seeds: list[int], time_limit_s: float) -> Evaluation:
+    """`search_table` at `x` played through the on-board sequence (`runtime.sim.getup_run.get_up`),
+    one trial per seed from `template.start`; cost: the sum of `_trial_cost`, plus `ASKED_WEIGHT` per
+    motor limit asked beyond 1; 100 when the runtime refuses the table."""
     from runtime.getup import GetUp
     from runtime.player import Player
     from runtime.sim.getup_run import LyingStart, get_up, lay_down
     from runtime.sim.mujoco_backend import MujocoSim
-    from runtime.table_validation import validate_table
 
-    source = Path(f"{template.name}.yaml")
     try:
-        text = keyframe_yaml(template, x).encode()
-        motion = load_motion(source, text)
-        analysis = _without_contacts(motion)
-        table = build_motion_table(analysis, motion_checks(analysis), analysis.contact)
-        robot = analysis.robot
-        validate_table(table, robot, source, robot.control_period_s)
+        table, robot = search_table(template, x)
     except InputError as error:
-        return Evaluation(100.0, 0, len(seeds), math.nan, math.nan, str(error).splitlines()[0][:120])
+        return _refused(error, len(seeds))
     cost, stood, times, asked, why = 0.0, 0, [], 0.0, ""
     for seed in seeds:
         sim = MujocoSim(robot)
@@ -429,21 +638,47 @@ def evaluate(template: Template, x: np.ndarray, seeds: list[int], time_limit_s: 
         sequence.fell(state.time_s, "laid down")
         run = get_up(sim, player, {template.name: table}, state, sequence, time_limit_s)
         asked = max(asked, run.torque_asked_peak_ratio)
+        progress = _progress(run, float(table.metadata["duration_s"]))
+        cost += _trial_cost(run.stood, run.time_to_stand_s, time_limit_s, run.final_tilt_rad, progress)
         if run.stood and run.time_to_stand_s is not None:
             stood += 1
             times.append(run.time_to_stand_s)
-            cost += run.time_to_stand_s / time_limit_s
         else:
-            cost += (
-                10.0
-                + run.final_tilt_rad / math.pi
-                + 1.0
-                - _progress(run, float(table.metadata["duration_s"]))
-            )
             failed = [e for e in run.events if e.what == "get_up_failed"]
             why = failed[-1].detail if failed else run.why
     cost += ASKED_WEIGHT * max(asked - 1.0, 0.0)
     return Evaluation(cost, stood, len(seeds), float(np.mean(times)) if times else math.nan, asked, why)
+
+
+def evaluate_fast(
+    template: Template, x: np.ndarray, poses: list[LyingPose], time_limit_s: float, model: mujoco.MjModel
+) -> Evaluation:
+    """`evaluate` on the fast path (`gaitlab.getup_rollout.rollouts` on the servo `model`, from lying
+    `poses` made once): the same cost; a table longer than `time_limit_s` counts as not standing."""
+    from gaitlab.getup_rollout import rollouts
+
+    try:
+        table, robot = search_table(template, x)
+    except InputError as error:
+        return _refused(error, len(poses))
+    outcomes = rollouts(robot, model, table, poses)
+    cost, times, why = 0.0, [], ""
+    for outcome in outcomes:
+        in_time = (
+            outcome.stood and outcome.time_to_stand_s is not None and outcome.time_to_stand_s <= time_limit_s
+        )
+        cost += _trial_cost(
+            in_time, outcome.time_to_stand_s, time_limit_s, outcome.final_tilt_rad, outcome.progress
+        )
+        if in_time and outcome.time_to_stand_s is not None:
+            times.append(outcome.time_to_stand_s)
+        elif outcome.fell_at_s is not None:
+            why = f"fell at {outcome.fell_at_s:.2f} s (torso tilt {math.degrees(outcome.final_tilt_rad):.0f} deg)"
+        else:
+            why = f"not upright at the end (torso tilt {math.degrees(outcome.final_tilt_rad):.0f} deg)"
+    asked = max(outcome.torque_asked_peak_ratio for outcome in outcomes)
+    cost += ASKED_WEIGHT * max(asked - 1.0, 0.0)
+    return Evaluation(cost, len(times), len(poses), float(np.mean(times)) if times else math.nan, asked, why)
 
 
 def _without_contacts(motion: Motion) -> MotionAnalysis:

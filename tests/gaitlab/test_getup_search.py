@@ -34,8 +34,10 @@ def test_parameters_land_in_the_file_and_speeds_stay_within_the_limits(name: str
             elif parameter.what == "torso_pitch":
                 assert math.degrees(frame.rpy_torso_in_world_rad[1]) == pytest.approx(value, abs=0.06)
             else:
-                for side in ("left", "right"):
-                    index = robot.joint_names.index(f"{side}_{parameter.what}")
+                one_side = parameter.what.startswith(("left_", "right_"))
+                names = [parameter.what] if one_side else [f"{s}_{parameter.what}" for s in ("left", "right")]
+                for name in names:
+                    index = robot.joint_names.index(name)
                     assert math.degrees(frame.q_rad[index]) == pytest.approx(value, abs=0.006)
         samples = sample_motion(motion, 1.0 / robot.control_period_s)
         peak = np.max(np.abs(samples.qd_rad_s), axis=0)
