@@ -460,6 +460,67 @@ FACE_DOWN_ROCK = Template(
 """Face down: knees under the chest, push back onto the shins and feet, then throw the torso up and
 back (hips and arms) so that the momentum carries the CoM back over the feet into a squat."""
 
+FACE_DOWN_KNEEL = Template(
+    name="getup_face_down",
+    starts_from="face_down",
+    start="FACE_DOWN",
+    keyframes=(
+        {"name": "lying", "torso_rpy_deg": [0, 90, 0], "contacts": ["torso", *FEET]},
+        {
+            "name": "knees under the chest",
+            "symmetric_deg": {"hip_pitch": -135, "knee": 150, "ankle_pitch": -25, "shoulder_pitch": 20},
+            "torso_rpy_deg": [0, 115, 0],
+            "contacts": ["torso", "head", "left_shank", "right_shank"],
+        },
+        {
+            "name": "sit back on the heels",
+            "symmetric_deg": {"hip_pitch": -85, "knee": 150, "ankle_pitch": 15, "shoulder_pitch": 120},
+            "torso_rpy_deg": [0, 40, 0],
+            "contacts": ["left_shank", "right_shank", *FEET],
+        },
+        {
+            "name": "lean back onto the toes",
+            "symmetric_deg": {"hip_pitch": -60, "knee": 140, "ankle_pitch": 0, "shoulder_pitch": 0},
+            "torso_rpy_deg": [0, 10, 0],
+            "contacts": FEET,
+            "tips": True,
+        },
+        {
+            "name": "squat",
+            "symmetric_deg": {"hip_pitch": -100, "knee": 130, "ankle_pitch": -50, "shoulder_pitch": -60},
+            "torso_rpy_deg": [0, 20, 0],
+            "contacts": FEET,
+            "tips": True,
+        },
+        STANDING,
+    ),
+    parameters=(
+        Parameter(1, "duration_s", 1.2, 2.0),
+        Parameter(1, "shoulder_pitch", -40, 80),
+        Parameter(1, "ankle_pitch", -50, 10),
+        Parameter(2, "duration_s", 0.6, 1.6),
+        Parameter(2, "hip_pitch", -100, -60),
+        Parameter(2, "ankle_pitch", -20, 44),
+        Parameter(2, "shoulder_pitch", 40, 175),
+        Parameter(2, "torso_pitch", 20, 70),
+        Parameter(3, "duration_s", 0.2, 1.5),
+        Parameter(3, "hip_pitch", -100, 0),
+        Parameter(3, "knee", 100, 150),
+        Parameter(3, "ankle_pitch", -60, 44),
+        Parameter(3, "shoulder_pitch", -120, 175),
+        Parameter(3, "torso_pitch", -30, 50),
+        Parameter(4, "duration_s", 0.2, 1.5),
+        Parameter(4, "hip_pitch", -135, -40),
+        Parameter(4, "knee", 90, 150),
+        Parameter(4, "ankle_pitch", -60, 0),
+        Parameter(4, "shoulder_pitch", -120, 120),
+        Parameter(4, "torso_pitch", -10, 60),
+        Parameter(5, "duration_s", 0.8, 3.0),
+    ),
+)
+"""Face down: knees under the chest, sit back upright on the heels (the torso up, shins and feet on the
+floor), lean back until the weight is on the toes and the knees lift, then squat onto flat feet."""
+
 FACE_UP_THROW = Template(
     name="getup_face_up",
     starts_from="face_up",
@@ -507,6 +568,7 @@ TEMPLATES = {
     "face_down_stoop": FACE_DOWN_STOOP,
     "face_down_walk_in": FACE_DOWN_WALK_IN,
     "face_down_rock": FACE_DOWN_ROCK,
+    "face_down_kneel": FACE_DOWN_KNEEL,
     "face_up_throw": FACE_UP_THROW,
 }
 

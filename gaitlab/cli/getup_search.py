@@ -18,6 +18,7 @@ TEMPLATE_NAMES = [
     "face_down_stoop",
     "face_down_walk_in",
     "face_down_rock",
+    "face_down_kneel",
 ]
 """`gaitlab.getup_search.TEMPLATES` (listed here so that `--help` loads no numpy)."""
 

@@ -65,7 +65,8 @@ def test_template_ranges_are_within_the_joint_limits() -> None:
         for parameter in template.parameters:
             if parameter.what in ("duration_s", "torso_pitch"):
                 continue
-            index = robot.joint_names.index(f"left_{parameter.what}")
+            one_side = parameter.what.startswith(("left_", "right_"))
+            index = robot.joint_names.index(parameter.what if one_side else f"left_{parameter.what}")
             assert math.radians(parameter.low) >= robot.limits.lower_rad[index]
             assert math.radians(parameter.high) <= robot.limits.upper_rad[index]
 
