@@ -17,12 +17,10 @@ import numpy as np
 from runtime.errors import InputError
 
 if TYPE_CHECKING:
-    import mujoco
-
-    from gaitlab.getup_rollout import LyingPose
     from gaitlab.motion.checks import MotionAnalysis
     from gaitlab.motion.load import Motion
     from runtime.robot.model import Robot
+    from runtime.sim.getup_rollout import LyingPose, ServoModel
     from runtime.sim.getup_run import GetUpRun
     from runtime.table import JointTable
 
@@ -58,6 +56,17 @@ class Template:
 
     def clip(self, x: np.ndarray) -> np.ndarray:
         return np.clip(x, [p.low for p in self.parameters], [p.high for p in self.parameters])
+
+
+def segment(
+    keyframe: int, duration_s: tuple[float, float], **ranges: tuple[float, float]
+) -> tuple[Parameter, ...]:
+    """The parameters of one keyframe: its duration [s] range and one (low, high) range per joint or
+    `torso_pitch` [deg] (a joint by its symmetric name, or one side's by its full name)."""
+    return (
+        Parameter(keyframe, "duration_s", *duration_s),
+        *(Parameter(keyframe, what, low, high) for what, (low, high) in ranges.items()),
+    )
 
 
 FEET = ["left_foot", "right_foot"]
@@ -366,33 +375,29 @@ FACE_DOWN_WALK_IN = Template(
         {**STANDING, "tips": True},
     ),
     parameters=(
-        Parameter(1, "duration_s", 0.8, 2.0),
-        Parameter(1, "shoulder_pitch", -120, 175),
-        Parameter(1, "ankle_pitch", -60, 40),
-        Parameter(2, "duration_s", 0.4, 1.5),
-        Parameter(2, "hip_pitch", -135, -100),
-        Parameter(2, "knee", 0, 60),
-        Parameter(2, "ankle_pitch", -40, 40),
-        Parameter(2, "shoulder_pitch", -120, 175),
-        Parameter(2, "torso_pitch", 110, 170),
-        Parameter(3, "duration_s", 0.3, 1.2),
-        Parameter(3, "left_knee", 30, 150),
-        Parameter(3, "left_ankle_pitch", -60, 40),
-        Parameter(4, "duration_s", 0.3, 1.2),
-        Parameter(4, "left_knee", 0, 90),
-        Parameter(4, "left_ankle_pitch", -60, 40),
-        Parameter(5, "duration_s", 0.3, 1.2),
-        Parameter(5, "right_knee", 30, 150),
-        Parameter(5, "right_ankle_pitch", -60, 40),
-        Parameter(6, "duration_s", 0.3, 1.2),
-        Parameter(6, "right_knee", 0, 90),
-        Parameter(6, "right_ankle_pitch", -60, 40),
-        Parameter(7, "duration_s", 0.4, 2.0),
-        Parameter(7, "knee", 0, 60),
-        Parameter(7, "ankle_pitch", -40, 40),
-        Parameter(7, "shoulder_pitch", -120, 175),
-        Parameter(7, "torso_pitch", 90, 150),
-        Parameter(8, "duration_s", 0.8, 3.0),
+        *segment(1, (0.8, 2.0), shoulder_pitch=(-120, 175), ankle_pitch=(-60, 40)),
+        *segment(
+            2,
+            (0.4, 1.5),
+            hip_pitch=(-135, -100),
+            knee=(0, 60),
+            ankle_pitch=(-40, 40),
+            shoulder_pitch=(-120, 175),
+            torso_pitch=(110, 170),
+        ),
+        *segment(3, (0.3, 1.2), left_knee=(30, 150), left_ankle_pitch=(-60, 40)),
+        *segment(4, (0.3, 1.2), left_knee=(0, 90), left_ankle_pitch=(-60, 40)),
+        *segment(5, (0.3, 1.2), right_knee=(30, 150), right_ankle_pitch=(-60, 40)),
+        *segment(6, (0.3, 1.2), right_knee=(0, 90), right_ankle_pitch=(-60, 40)),
+        *segment(
+            7,
+            (0.4, 2.0),
+            knee=(0, 60),
+            ankle_pitch=(-40, 40),
+            shoulder_pitch=(-120, 175),
+            torso_pitch=(90, 150),
+        ),
+        *segment(8, (0.8, 3.0)),
     ),
 )
 """Face down: pike on the head and hands, then walk the feet in one at a time (each foot lifted while
@@ -432,29 +437,35 @@ FACE_DOWN_ROCK = Template(
         STANDING,
     ),
     parameters=(
-        Parameter(1, "duration_s", 0.8, 2.0),
-        Parameter(1, "shoulder_pitch", -120, 175),
-        Parameter(1, "ankle_pitch", -60, 40),
-        Parameter(1, "torso_pitch", 90, 130),
-        Parameter(2, "duration_s", 0.3, 1.5),
-        Parameter(2, "hip_pitch", -135, -60),
-        Parameter(2, "knee", 90, 150),
-        Parameter(2, "ankle_pitch", -60, 40),
-        Parameter(2, "shoulder_pitch", -120, 175),
-        Parameter(2, "torso_pitch", 40, 120),
-        Parameter(3, "duration_s", 0.15, 1.0),
-        Parameter(3, "hip_pitch", -135, -30),
-        Parameter(3, "knee", 90, 150),
-        Parameter(3, "ankle_pitch", -60, 20),
-        Parameter(3, "shoulder_pitch", -120, 175),
-        Parameter(3, "torso_pitch", 0, 90),
-        Parameter(4, "duration_s", 0.2, 1.5),
-        Parameter(4, "hip_pitch", -135, -60),
-        Parameter(4, "knee", 90, 150),
-        Parameter(4, "ankle_pitch", -60, -20),
-        Parameter(4, "shoulder_pitch", -120, 120),
-        Parameter(4, "torso_pitch", 0, 60),
-        Parameter(5, "duration_s", 0.8, 3.0),
+        *segment(1, (0.8, 2.0), shoulder_pitch=(-120, 175), ankle_pitch=(-60, 40), torso_pitch=(90, 130)),
+        *segment(
+            2,
+            (0.3, 1.5),
+            hip_pitch=(-135, -60),
+            knee=(90, 150),
+            ankle_pitch=(-60, 40),
+            shoulder_pitch=(-120, 175),
+            torso_pitch=(40, 120),
+        ),
+        *segment(
+            3,
+            (0.15, 1.0),
+            hip_pitch=(-135, -30),
+            knee=(90, 150),
+            ankle_pitch=(-60, 20),
+            shoulder_pitch=(-120, 175),
+            torso_pitch=(0, 90),
+        ),
+        *segment(
+            4,
+            (0.2, 1.5),
+            hip_pitch=(-135, -60),
+            knee=(90, 150),
+            ankle_pitch=(-60, -20),
+            shoulder_pitch=(-120, 120),
+            torso_pitch=(0, 60),
+        ),
+        *segment(5, (0.8, 3.0)),
     ),
 )
 """Face down: knees under the chest, push back onto the shins and feet, then throw the torso up and
@@ -495,27 +506,34 @@ FACE_DOWN_KNEEL = Template(
         STANDING,
     ),
     parameters=(
-        Parameter(1, "duration_s", 1.2, 2.0),
-        Parameter(1, "shoulder_pitch", -40, 80),
-        Parameter(1, "ankle_pitch", -50, 10),
-        Parameter(2, "duration_s", 0.6, 1.6),
-        Parameter(2, "hip_pitch", -100, -60),
-        Parameter(2, "ankle_pitch", -20, 44),
-        Parameter(2, "shoulder_pitch", 40, 175),
-        Parameter(2, "torso_pitch", 20, 70),
-        Parameter(3, "duration_s", 0.2, 1.5),
-        Parameter(3, "hip_pitch", -100, 0),
-        Parameter(3, "knee", 100, 150),
-        Parameter(3, "ankle_pitch", -60, 44),
-        Parameter(3, "shoulder_pitch", -120, 175),
-        Parameter(3, "torso_pitch", -30, 50),
-        Parameter(4, "duration_s", 0.2, 1.5),
-        Parameter(4, "hip_pitch", -135, -40),
-        Parameter(4, "knee", 90, 150),
-        Parameter(4, "ankle_pitch", -60, 0),
-        Parameter(4, "shoulder_pitch", -120, 120),
-        Parameter(4, "torso_pitch", -10, 60),
-        Parameter(5, "duration_s", 0.8, 3.0),
+        *segment(1, (1.2, 2.0), shoulder_pitch=(-40, 80), ankle_pitch=(-50, 10)),
+        *segment(
+            2,
+            (0.6, 1.6),
+            hip_pitch=(-100, -60),
+            ankle_pitch=(-20, 44),
+            shoulder_pitch=(40, 175),
+            torso_pitch=(20, 70),
+        ),
+        *segment(
+            3,
+            (0.2, 1.5),
+            hip_pitch=(-100, 0),
+            knee=(100, 150),
+            ankle_pitch=(-60, 44),
+            shoulder_pitch=(-120, 175),
+            torso_pitch=(-30, 50),
+        ),
+        *segment(
+            4,
+            (0.2, 1.5),
+            hip_pitch=(-135, -40),
+            knee=(90, 150),
+            ankle_pitch=(-60, 0),
+            shoulder_pitch=(-120, 120),
+            torso_pitch=(-10, 60),
+        ),
+        *segment(5, (0.8, 3.0)),
     ),
 )
 """Face down: knees under the chest, sit back upright on the heels (the torso up, shins and feet on the
@@ -527,34 +545,44 @@ FACE_UP_THROW = Template(
     start="FACE_UP",
     keyframes=FACE_UP_CRAB.keyframes,
     parameters=(
-        Parameter(1, "duration_s", 0.6, 1.8),
-        Parameter(3, "duration_s", 0.6, 1.8),
-        Parameter(3, "knee", 90, 150),
-        Parameter(3, "ankle_pitch", -60, -20),
-        Parameter(5, "duration_s", 0.8, 2.0),
-        Parameter(5, "hip_pitch", -20, 30),
-        Parameter(5, "knee", 90, 150),
-        Parameter(5, "shoulder_pitch", 40, 120),
-        Parameter(5, "torso_pitch", -90, -40),
-        Parameter(6, "duration_s", 0.2, 1.5),
-        Parameter(6, "hip_pitch", -80, 30),
-        Parameter(6, "knee", 110, 150),
-        Parameter(6, "ankle_pitch", -60, -30),
-        Parameter(6, "shoulder_pitch", 40, 175),
-        Parameter(6, "torso_pitch", -70, 0),
-        Parameter(7, "duration_s", 0.15, 1.0),
-        Parameter(7, "hip_pitch", -135, -20),
-        Parameter(7, "knee", 110, 150),
-        Parameter(7, "ankle_pitch", -60, -30),
-        Parameter(7, "shoulder_pitch", -120, 175),
-        Parameter(7, "torso_pitch", -40, 40),
-        Parameter(8, "duration_s", 0.15, 1.5),
-        Parameter(8, "hip_pitch", -135, -60),
-        Parameter(8, "knee", 100, 150),
-        Parameter(8, "ankle_pitch", -60, -30),
-        Parameter(8, "shoulder_pitch", -120, 120),
-        Parameter(8, "torso_pitch", 0, 60),
-        Parameter(9, "duration_s", 0.8, 3.0),
+        *segment(1, (0.6, 1.8)),
+        *segment(3, (0.6, 1.8), knee=(90, 150), ankle_pitch=(-60, -20)),
+        *segment(
+            5,
+            (0.8, 2.0),
+            hip_pitch=(-20, 30),
+            knee=(90, 150),
+            shoulder_pitch=(40, 120),
+            torso_pitch=(-90, -40),
+        ),
+        *segment(
+            6,
+            (0.2, 1.5),
+            hip_pitch=(-80, 30),
+            knee=(110, 150),
+            ankle_pitch=(-60, -30),
+            shoulder_pitch=(40, 175),
+            torso_pitch=(-70, 0),
+        ),
+        *segment(
+            7,
+            (0.15, 1.0),
+            hip_pitch=(-135, -20),
+            knee=(110, 150),
+            ankle_pitch=(-60, -30),
+            shoulder_pitch=(-120, 175),
+            torso_pitch=(-40, 40),
+        ),
+        *segment(
+            8,
+            (0.15, 1.5),
+            hip_pitch=(-135, -60),
+            knee=(100, 150),
+            ankle_pitch=(-60, -30),
+            shoulder_pitch=(-120, 120),
+            torso_pitch=(0, 60),
+        ),
+        *segment(9, (0.8, 3.0)),
     ),
 )
 """Face up through the crab, with fast pushes: the throw of the torso and arms forward from the crab is
@@ -713,11 +741,11 @@ def evaluate(template: Template, x: np.ndarray, seeds: list[int], time_limit_s: 
 
 
 def evaluate_fast(
-    template: Template, x: np.ndarray, poses: list[LyingPose], time_limit_s: float, model: mujoco.MjModel
+    template: Template, x: np.ndarray, poses: list[LyingPose], time_limit_s: float, model: ServoModel
 ) -> Evaluation:
-    """`evaluate` on the fast path (`gaitlab.getup_rollout.rollouts` on the servo `model`, from lying
+    """`evaluate` on the fast path (`runtime.sim.getup_rollout.rollouts` on the servo `model`, from lying
     `poses` made once): the same cost; a table longer than `time_limit_s` counts as not standing."""
-    from gaitlab.getup_rollout import rollouts
+    from runtime.sim.getup_rollout import rollouts
 
     try:
         table, robot = search_table(template, x)

@@ -63,7 +63,7 @@ def register(commands: Subcommands) -> None:
         "--rollouts",
         choices=["fast", "runtime"],
         default="fast",
-        help="fast: the PD law as MuJoCo actuators, stepped natively (gaitlab.getup_rollout); runtime: "
+        help="fast: the PD law as MuJoCo actuators, stepped natively (runtime.sim.getup_rollout); runtime: "
         "the on-board sequence through the project's Player, about 2-4x slower (default: fast)",
     )
     search.add_argument(
@@ -87,8 +87,8 @@ def run(args: argparse.Namespace) -> int:
     template = TEMPLATES[args.motion]
     poses = args.poses
     if args.rollouts == "fast":
-        from gaitlab.getup_rollout import lying_pose, servo_model
         from runtime.robot.model import load_robot
+        from runtime.sim.getup_rollout import lying_pose, servo_model
         from runtime.sim.getup_run import LyingStart
 
         robot = load_robot("tulip")

@@ -1,4 +1,4 @@
-"""Benchmark: a get-up evaluation on the fast path (`gaitlab.getup_rollout`, the PD law as MuJoCo
+"""Benchmark: a get-up evaluation on the fast path (`runtime.sim.getup_rollout`, the PD law as MuJoCo
 actuators) against the runtime's playback (`runtime.sim.getup_run.get_up` through `Player`) in the same
 run, same PD-only tables from the same lying poses: CPU-time ratio and where each ends (fall time,
 torso position and tilt). Ratios and differences, no wall-time assertions; `make bench`."""
@@ -11,11 +11,11 @@ import time
 
 import numpy as np
 
-from gaitlab.getup_rollout import lying_pose, rollouts, servo_model
 from gaitlab.getup_search import TEMPLATES, search_table
 from runtime.getup import GetUp
 from runtime.player import Player
 from runtime.robot.model import load_robot
+from runtime.sim.getup_rollout import lying_pose, rollouts, servo_model
 from runtime.sim.getup_run import LyingStart, get_up, lay_down
 from runtime.sim.mujoco_backend import MujocoSim
 

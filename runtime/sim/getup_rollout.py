@@ -6,7 +6,7 @@ ctrl = K_P q_d + K_D q̇_d + τ_ff precomputed per step (`Reference.of`, the pla
 and `forcerange` = the torque limits: each step is one `mj_step` with no Python control law, and a
 rollout stops where the fall watch trips (most searched motions fall early). What differs from the runtime: the player's PD reads the encoders MuJoCo computed before the previous
 step's integration (one step older), and its guard also removes the outward torque beyond a position
-limit. `tests/gaitlab/test_getup_rollout.py` bounds the difference.
+limit. `tests/runtime/test_getup_rollout.py` bounds the difference.
 
 A lying pose is made the runtime's way (`runtime.sim.getup_run.lay_down`, then damping until the
 on-board sequence has chosen its table) and kept as MuJoCo's full physics state, so each rollout
@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TypeAlias
 
 import mujoco
 import numpy as np
@@ -30,11 +30,14 @@ if TYPE_CHECKING:
     from runtime.robot.model import Robot
     from runtime.table import JointTable
 
+ServoModel: TypeAlias = mujoco.MjModel
+"""A MuJoCo model whose joint actuators are the PD law (`servo_model`)."""
+
 STATE_SPEC = mujoco.mjtState.mjSTATE_FULLPHYSICS
 """What a rollout's initial state holds (time, positions, velocities, actuator activations...)."""
 
 
-def servo_model(robot: Robot) -> mujoco.MjModel:
+def servo_model(robot: Robot) -> ServoModel:
     """The robot's MuJoCo scene with each joint motor turned into the runtime's PD law: force = ctrl −
     K_P q − K_D q̇, limited to ± the motor's torque limit [N·m] (ctrl unlimited)."""
     from runtime.sim.robot_scene import build_scene
@@ -118,7 +121,7 @@ def controls(robot: Robot, table: JointTable, q_start_rad: np.ndarray) -> tuple[
     return reference, ctrl
 
 
-def rollouts(robot: Robot, model: mujoco.MjModel, table: JointTable, poses: list[LyingPose]) -> list[Outcome]:
+def rollouts(robot: Robot, model: ServoModel, table: JointTable, poses: list[LyingPose]) -> list[Outcome]:
     """Play `table` from each of `poses` on the servo `model` (`mj_step` with the ctrl precomputed) and
     judge each as the on-board sequence would: a fall when the torso leaves the planned tilt by more
     than `FALL_OFF_PLAN_RAD` (the rollout stops there), standing when the table ends with the torso

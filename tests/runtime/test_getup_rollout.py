@@ -1,4 +1,4 @@
-"""Fast get-up rollouts (gaitlab/getup_rollout.py): the servo actuators apply exactly the runtime's
+"""Fast get-up rollouts (runtime/sim/getup_rollout.py): the servo actuators apply exactly the runtime's
 clipped PD + feed-forward law, the fall watch's interpolated planned tilt stays close to the runtime's,
 and a rollout of a get-up table ends where the runtime's playback of the same table ends."""
 
@@ -10,7 +10,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from gaitlab.getup_rollout import (
+from gaitlab.getup_search import TEMPLATES, search_table
+from runtime.getup import GetUp, planned_torso_tilt_rad
+from runtime.player import Player
+from runtime.robot.model import load_robot
+from runtime.sim.getup_rollout import (
     STATE_SPEC,
     _planned_tilt_rad,
     controls,
@@ -18,10 +22,6 @@ from gaitlab.getup_rollout import (
     rollouts,
     servo_model,
 )
-from gaitlab.getup_search import TEMPLATES, search_table
-from runtime.getup import GetUp, planned_torso_tilt_rad
-from runtime.player import Player
-from runtime.robot.model import load_robot
 from runtime.sim.getup_run import LyingStart, get_up, lay_down
 from runtime.sim.mujoco_backend import MujocoSim
 
