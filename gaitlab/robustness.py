@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import importlib
 import math
+import os
 import tempfile
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -597,12 +598,27 @@ def sweep_rows(sweeps: Sequence[Sweep], table: str) -> list[SweepRow]:
     return rows
 
 
-def format_sweeps(sweeps: list[Sweep]) -> str:
-    """One table per gait: each kind with what open loop and the stabilizer hold, and the bar."""
+def table_labels(paths: Sequence[Path], gaits: Sequence[str]) -> list[str]:
+    """A name per table for the printed tables: its gait's name, or, where tables share a gait's
+    name, its path relative to the tables' common folder (the argument's position, `#2`, when even
+    that is shared: the same file given twice)."""
+    folder = Path(os.path.commonpath([p.resolve().parent for p in paths])) if paths else Path()
+    shared = {g for g in gaits if gaits.count(g) > 1}
+    labels = [
+        p.resolve().relative_to(folder).as_posix() if g in shared else g
+        for p, g in zip(paths, gaits, strict=True)
+    ]
+    return [f"{label} #{i + 1}" if labels.count(label) > 1 else label for i, label in enumerate(labels)]
+
+
+def format_sweeps(tables: Sequence[tuple[str, Sequence[Sweep]]]) -> str:
+    """One row group per table (its label and its sweeps, `table_labels`): each kind with what open
+    loop and the stabilizer hold, and the bar."""
     lines: list[str] = []
-    for table in dict.fromkeys(s.table for s in sweeps):
-        lines.append(table)
+    for label, sweeps in tables:
+        lines.append(label)
         lines.append(f"  {'perturbation':<18} {'open loop holds':>20} {'stabilized holds':>20}   bar")
-        for row in sweep_rows(sweeps, table):
-            lines.append(f"  {row.kind:<18} {row.open_loop:>20} {row.stabilized:>20}   {row.verdict}")
+        for table in dict.fromkeys(s.table for s in sweeps):
+            for row in sweep_rows(sweeps, table):
+                lines.append(f"  {row.kind:<18} {row.open_loop:>20} {row.stabilized:>20}   {row.verdict}")
     return "\n".join(lines) + "\n"

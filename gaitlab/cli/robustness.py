@@ -56,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
     from gaitlab import strict_json
     from gaitlab.cli.common import executor_from
     from gaitlab.files import write_atomically
-    from gaitlab.robustness import SweepTask, format_sweeps, parse_perturbations, run_sweeps
+    from gaitlab.robustness import SweepTask, format_sweeps, parse_perturbations, run_sweeps, table_labels
     from gaitlab.robustness_files import sweeps_to_json
     from runtime.balance.loop import check_playable
     from runtime.robot.model import load_robot
@@ -73,11 +73,14 @@ def run(args: argparse.Namespace) -> int:
     modes = MODES[args.mode]
     if True in modes:  # refuse what the stabilizer cannot play before any worker starts
         check_playable(robot, tables)
+    gaits = [str(table.metadata["gait"]) for table in tables]
+    per_table = [
+        (k, None if v is None else tuple(v), stabilized) for k, v in kinds.items() for stabilized in modes
+    ]
     tasks = [
-        SweepTask(robot_name, str(table.metadata["gait"]), path.read_bytes(), kind, stabilized, values)
-        for path, table in zip(args.tables, tables, strict=True)
-        for kind, values in ((k, None if v is None else tuple(v)) for k, v in kinds.items())
-        for stabilized in modes
+        SweepTask(robot_name, gait, path.read_bytes(), kind, stabilized, values)
+        for path, gait in zip(args.tables, gaits, strict=True)
+        for kind, values, stabilized in per_table
     ]
 
     def progress(done: int, total: int, sweep: Sweep) -> None:
@@ -85,7 +88,9 @@ def run(args: argparse.Namespace) -> int:
         print(f"  [{done}/{total}] {sweep.table} {sweep.kind} {mode}: holds {sweep.held}", file=sys.stderr)
 
     sweeps = run_sweeps(executor_from(args, "spawn"), tasks, progress)
-    print(format_sweeps(sweeps), end="")
+    labels = table_labels(args.tables, gaits)  # tasks go table by table, len(per_table) each
+    n = len(per_table)
+    print(format_sweeps([(label, sweeps[i * n : (i + 1) * n]) for i, label in enumerate(labels)]), end="")
     if args.json is not None:
         write_atomically(args.json, (strict_json.dumps(sweeps_to_json(sweeps), indent=1) + "\n").encode())
         print(f"wrote {args.json}")

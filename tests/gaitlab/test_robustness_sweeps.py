@@ -11,7 +11,18 @@ from pathlib import Path
 
 import pytest
 
-from gaitlab.robustness import BAR, BISECTIONS, Sweep, SweepPoint, TrialOutcome, bracket, parse_perturbations
+from gaitlab import strict_json
+from gaitlab.robustness import (
+    BAR,
+    BISECTIONS,
+    Sweep,
+    SweepPoint,
+    TrialOutcome,
+    bracket,
+    format_sweeps,
+    parse_perturbations,
+    table_labels,
+)
 from runtime.errors import InputError
 from runtime.robot.model import Robot
 from runtime.sim.perturbation_kinds import OPEN_LOOP, PERTURBATIONS
@@ -102,3 +113,44 @@ def test_a_run_ending_off_the_plan_fails_with_its_reason() -> None:
     assert turned.failed and turned.reason == "ended 20 deg off the plan"
     assert fell.failed and "torso tilt" in fell.reason
     assert not fine.failed and fine.reason == ""
+
+
+def test_tables_sharing_a_gait_name_are_named_by_their_paths(tmp_path: Path) -> None:
+    paths = [
+        tmp_path / "a" / "walk.table.npz",
+        tmp_path / "b" / "walk.table.npz",
+        tmp_path / "a" / "turn.table.npz",
+    ]
+    assert table_labels(paths, ["walk", "walk", "turn"]) == ["a/walk.table.npz", "b/walk.table.npz", "turn"]
+    assert table_labels(paths[:1] * 2, ["walk"] * 2) == ["walk.table.npz #1", "walk.table.npz #2"]
+    held, fell = SweepPoint(2.0, TrialOutcome(False, 0.0, 0.0)), SweepPoint(2.0, TrialOutcome(True, 0.0, 0.0))
+    text = format_sweeps(
+        [
+            ("a/walk.table.npz", [Sweep("walk", "delay", True, [held])]),
+            ("b/walk.table.npz", [Sweep("walk", "delay", True, [fell])]),
+        ]
+    )
+    groups = text.split("b/walk.table.npz\n")
+    assert len(groups) == 2 and groups[0].startswith("a/walk.table.npz\n")
+    assert ">= 2 ms" in groups[0] and "fails at 2 ms" not in groups[0]
+    assert "fails at 2 ms" in groups[1] and ">= 2 ms" not in groups[1]
+
+
+def test_the_command_prints_each_table_of_one_gait_name_as_its_own_group(
+    tmp_path: Path, tulip: Robot
+) -> None:
+    paths = []
+    for folder, sway_rad in (("a", 0.0), ("b", 0.02)):
+        (tmp_path / folder).mkdir()
+        paths.append(tmp_path / folder / "walk_forward.table.npz")
+        paths[-1].write_bytes(encode_table(synthetic_table(tulip, 0.3, sway_rad, name="walk_forward")))
+    out = tmp_path / "out.json"
+    arguments = ("--perturbation", "delay=1", "--mode", "open-loop", "--json", str(out))
+    done = run_gaitlab("robustness", *map(str, paths), *arguments, timeout_s=300)
+    assert done.returncode == 0, done.stderr
+    headers = [line for line in done.stdout.splitlines() if line and not line.startswith(" ")]
+    assert headers[:2] == ["a/walk_forward.table.npz", "b/walk_forward.table.npz"]
+    assert [line.split()[0] for line in done.stdout.splitlines() if line.startswith("  delay")] == [
+        "delay"
+    ] * 2
+    assert [s["table"] for s in strict_json.loads_strict(out.read_bytes())] == ["walk_forward"] * 2
