@@ -110,6 +110,7 @@ def run(args: argparse.Namespace) -> int:
     if args.record is not None:
         from gaitlab.present.rerun.playback import record_playback
 
-        record_playback(result, robot, args.record, table_names=[t.metadata["gait"] for t in tables])
+        names = [t.metadata["gait"] for t in tables]
+        record_playback(result, robot, args.record, table_names=names, tables=tables)
         print(f"wrote {args.record}")
     return EXIT_CHECK_FAILED if result.fell or result.safety_events else EXIT_OK

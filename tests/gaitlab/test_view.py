@@ -343,28 +343,33 @@ def test_view_command_refuses_a_missing_file(tmp_path: Path, capsys: pytest.Capt
 
 # ---- playback recordings ----------------------------------------------------------------------
 @pytest.fixture(scope="module")
-def stand_playback(tmp_path_factory: pytest.TempPathFactory, tulip: Robot):  # type: ignore[no-untyped-def]
+def stand_tables(tmp_path_factory: pytest.TempPathFactory, tulip: Robot):  # type: ignore[no-untyped-def]
     from gaitlab.export import export_one
-    from runtime.sim.playback import play_on_mujoco
     from runtime.table_validation import load_sequence
 
     table = export_one(
         REPOSITORY / "gaits" / "tulip" / "stand.yaml", tmp_path_factory.mktemp("stand"), ("npz",), None
     )
-    tables = load_sequence([table.outputs[0]], tulip, tulip.control_period_s)
-    return play_on_mujoco(tulip, tables, duration_s=2.0)
+    return load_sequence([table.outputs[0]], tulip, tulip.control_period_s)
+
+
+@pytest.fixture(scope="module")
+def stand_playback(stand_tables, tulip: Robot):  # type: ignore[no-untyped-def]
+    from runtime.sim.playback import play_on_mujoco
+
+    return play_on_mujoco(tulip, stand_tables, duration_s=2.0)
 
 
 def test_playback_recording_has_joints_torques_forces_attitude_and_events(
-    stand_playback, tulip: Robot, tmp_path: Path
+    stand_playback, stand_tables, tulip: Robot, tmp_path: Path
 ) -> None:  # type: ignore[no-untyped-def]
-    from gaitlab.present.rerun.playback import record_playback
+    from gaitlab.present.rerun.playback import planned_footprints_m, record_playback
     from runtime.safety import SafetyEvent, SafetyState
 
     fall = SafetyEvent(SafetyState.FALL, 1.5, "torso tilt 40 deg (injected by the test)")
     result = dataclasses.replace(stand_playback, safety_events=[fall], fell=True)
     out = tmp_path / "stand.rrd"
-    assert record_playback(result, tulip, out, table_names=["stand"]) == out
+    assert record_playback(result, tulip, out, table_names=["stand"], tables=stand_tables) == out
     entities = _printed_entities(out)
     expected = {
         "/plots/foot_force_N/left",
@@ -376,7 +381,12 @@ def test_playback_recording_has_joints_torques_forces_attitude_and_events(
         "/world/com",
         "/world/footprints/left",
         "/world/footprints/right",
+        "/world/planned_footprints/left",
+        "/world/planned_footprints/right",
     }
+    for side in ("left", "right"):
+        logged = _column(out, f"/world/planned_footprints/{side}", "LineStrips3D:strips")[0]
+        assert np.allclose(logged, planned_footprints_m(stand_tables, tulip, side), atol=1e-6)  # float32
     for joint in tulip.joint_names:
         expected |= {
             f"/plots/joint_angle_deg/{joint}",
@@ -401,6 +411,66 @@ def test_playback_recording_has_joints_torques_forces_attitude_and_events(
     assert any("stand starts" in text for text in texts)
     assert "ERROR" in levels and any("torso tilt 40 deg" in text for text in texts)
     assert _time_range_s(out, "sim_time", "/events")[1] == pytest.approx(2.0, abs=2e-3)
+
+
+def _sole(x_m: float, y_m: float, yaw_rad: float) -> np.ndarray:
+    c, s = np.cos(yaw_rad), np.sin(yaw_rad)
+    return np.array([[c, -s, 0.0, x_m], [s, c, 0.0, y_m], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]])
+
+
+def _stepping_table(tulip: Robot, placements: dict[str, list[tuple[float, float, float]]], gait_from_world):  # type: ignore[no-untyped-def]
+    """A table of 90 rows whose feet stand at `placements` (x, y, yaw per side: one placement for
+    all rows, or two: rows 0–29 and 60–89, the foot in the air between), its sole poses given in a
+    gait frame `gait_from_world` (4, 4) away from the sequence's world."""
+    from tests.runtime.tables import synthetic_table
+
+    table = synthetic_table(tulip, 89 * tulip.control_period_s)
+    rows = len(table.arrays["time_s"])
+    assert rows == 90
+    for side, where in placements.items():
+        poses = np.empty((rows, 4, 4))
+        contact = np.ones(rows, bool)
+        poses[:] = gait_from_world @ _sole(*where[0])
+        if len(where) == 2:
+            contact[30:60] = False
+            poses[45:] = gait_from_world @ _sole(*where[1])
+        table.arrays[f"transform_{side}_sole_to_world"] = poses
+        table.arrays[f"contact_{side}"] = contact
+    return table
+
+
+def test_planned_footprints_are_the_soles_corners_at_every_placement(tulip: Robot) -> None:
+    """Two tables played in turn, each planned in its own gait frame: the footprints land where the
+    closed form (x + c·cx − s·cy, y + s·cx + c·cy) of each placement puts its sole's corners, in the
+    world where the first table's R starts at the origin, and the second table where the first ends."""
+    from gaitlab.present.rerun.playback import planned_footprints_m
+
+    # in the world: R starts at the origin; the right foot steps to (0.1, −0.09, 0.2 rad): R ends at
+    # (0.05, 0) with heading 0.1; then the left foot steps to (0.2, 0.1, 0.4 rad)
+    first = {"left": [(0.0, 0.09, 0.0)], "right": [(0.0, -0.09, 0.0), (0.1, -0.09, 0.2)]}
+    second = {"left": [(0.0, 0.09, 0.0), (0.2, 0.1, 0.4)], "right": [(0.1, -0.09, 0.2)]}
+    tables = [
+        _stepping_table(tulip, first, _sole(1.5, -2.0, 0.7)),
+        _stepping_table(tulip, second, _sole(-0.3, 0.4, -2.5)),
+    ]
+    expected = {  # each placement once: a foot standing from one table into the next is one
+        "left": [(0.0, 0.09, 0.0), (0.2, 0.1, 0.4)],
+        "right": [(0.0, -0.09, 0.0), (0.1, -0.09, 0.2)],
+    }
+    for side, placements in expected.items():
+        corners = tulip.contact_corners_in_sole_m(side)  # type: ignore[arg-type]
+        prints = planned_footprints_m(tables, tulip, side)  # type: ignore[arg-type]
+        assert len(prints) == len(placements)
+        for outline, (x, y, yaw) in zip(prints, placements, strict=True):
+            c, s = np.cos(yaw), np.sin(yaw)
+            closed_form = np.column_stack(
+                [
+                    x + c * corners[:, 0] - s * corners[:, 1],
+                    y + s * corners[:, 0] + c * corners[:, 1],
+                    0 * corners[:, 0],
+                ]
+            )
+            assert np.allclose(outline, np.vstack([closed_form, closed_form[:1]]), atol=1e-12)
 
 
 def test_playback_attitude_is_the_imu_quaternion(stand_playback) -> None:  # type: ignore[no-untyped-def]

@@ -60,9 +60,11 @@ def playback_recording(tmp_path_factory: pytest.TempPathFactory, tulip: Robot) -
 
     folder = tmp_path_factory.mktemp("playback")
     table = export_one(PLAYED, folder, ("npz",), None).outputs[0]
-    result = play_on_mujoco(tulip, load_sequence([table], tulip, tulip.control_period_s))
+    tables = load_sequence([table], tulip, tulip.control_period_s)
+    result = play_on_mujoco(tulip, tables)
     assert not result.fell
-    return record_playback(result, tulip, folder / "walk_forward_short.rrd", table_names=[PLAYED.stem])
+    out = folder / "walk_forward_short.rrd"
+    return record_playback(result, tulip, out, table_names=[PLAYED.stem], tables=tables)
 
 
 @pytest.fixture(scope="module")

@@ -42,6 +42,7 @@ Playback recordings (timeline `sim_time`, the robot's clock [s]) hold the same `
 
     world/com, world/com_projection          the measured CoM and its ground projection [m]
     world/footprints/{left,right}            where each foot stood (its touch sensors carrying weight)
+    world/planned_footprints/{left,right}    where the tables meant each foot to stand (static, paler)
     plots/joint_angle_deg/<joint>            desired (wide, light) and measured (thin) angle [deg]
     plots/torque_Nm/<joint>, /limits         PD part, gravity part, torque sent; ± peak limit [N·m]
     plots/foot_force_N/{left,right}          the four corner touch sensors of each foot [N]

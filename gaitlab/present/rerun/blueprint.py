@@ -29,6 +29,8 @@ DESIRED = 0xFFB366FF
 LIMIT = 0x8C8C8CFF
 FOOT_COLOURS = {"left": BLUE, "right": RED}
 """Footprints and swing paths: the left foot blue, the right red."""
+PLANNED_FOOT_COLOURS = {"left": 0x9ECAE9FF, "right": 0xF2A7A7FF}
+"""Planned footprints beside the measured ones of a playback: the same colours, paler."""
 
 THIN, WIDE = 1.5, 4.0
 """Line widths [UI points]: measured or computed values, and the desired band under them."""

@@ -15,6 +15,7 @@ from gaitlab.present.rerun.blueprint import (
     FOOT_COLOURS,
     GREEN,
     ORANGE,
+    PLANNED_FOOT_COLOURS,
     RED,
     THIN,
     WIDE,
@@ -37,7 +38,8 @@ from gaitlab.present.rerun.sinks import (
 )
 from runtime.maths.rotations import rotation_of_quat_wxyz, rpy_of_quat_wxyz
 from runtime.robot.model import Robot
-from runtime.robot.side import SIDES
+from runtime.robot.side import SIDES, Side
+from runtime.table import JointTable
 
 if TYPE_CHECKING:
     import rerun as rr
@@ -59,11 +61,12 @@ def record_playback(
     out: Path,
     table_names: Sequence[str] | None = None,
     spawn: bool = False,
+    tables: Sequence[JointTable] = (),
 ) -> Path:
     """Record a run from the player's in-memory log (`PlaybackResult.log`) to `out` (.rrd) on the
     timeline `sim_time`: desired and measured joint angles, PD and gravity torques, foot forces,
-    torso attitude, the robot itself with its CoM and footprints, and the safety events and falls as
-    a text log."""
+    torso attitude, the robot itself with its CoM and footprints, the footprints the `tables` played
+    planned, and the safety events and falls as a text log."""
     viewer = spawn and display_available() and spawn_viewer()
     played = ", ".join(table_names) if table_names else "tables"
     properties: dict[str, str | float] = {
@@ -83,6 +86,7 @@ def record_playback(
         PLAYBACK_APP_ID, f"playback of {played} ({robot.name})", properties, out, viewer, blueprint
     )
     log_playback(rec, result, robot, table_names)
+    _log_planned_footprints(rec, tables, robot)
     close_recording(rec, viewer)
     return out
 
@@ -266,6 +270,51 @@ class MeasuredRobot:
             points[:, 2] = 0.0
             outlines.append(np.vstack([points, points[:1]]))
         return outlines
+
+
+def planned_footprints_m(tables: Sequence[JointTable], robot: Robot, side: Side) -> list[np.ndarray]:
+    """Closed outlines (5, 3) of a foot's contact rectangle at every planned placement of the tables
+    played in turn [m]: the first table in its gait's world frame moved so that its R at the start
+    (midway between the soles, `runtime.soccer.odometry.planned_robot_poses`) is the origin facing
+    +x, where MuJoCo starts the robot (the gait's own frame for a gait starting there); each next
+    table placed where the plan of the one before leaves R. A foot standing from one table into the
+    next is one placement."""
+    from gaitlab.present.rerun.scene import GaitScene
+    from runtime.soccer.odometry import planned_robot_poses
+
+    outlines: list[np.ndarray] = []
+    sequence_from_gait = np.eye(4)  # the table's world frame → the sequence's (MuJoCo's) world
+    standing = False  # the foot on the ground at the previous table's end
+    for table in tables:
+        poses = planned_robot_poses(table)
+        sequence_from_gait = sequence_from_gait @ np.linalg.inv(_planar(poses[0]))
+        prints = GaitScene.of_table(table, robot).footprints_m(side)
+        contact = table.arrays[f"contact_{side}"]
+        for outline in prints[1:] if standing and contact[0] else prints:
+            outlines.append(outline @ sequence_from_gait[:3, :3].T + sequence_from_gait[:3, 3])
+        sequence_from_gait = sequence_from_gait @ _planar(poses[-1])
+        standing = bool(contact[-1])
+    return outlines
+
+
+def _planar(pose: np.ndarray) -> np.ndarray:
+    """The (4, 4) transform of a planar pose (x [m], y [m], yaw [rad])."""
+    c, s = np.cos(pose[2]), np.sin(pose[2])
+    return np.array([[c, -s, 0.0, pose[0]], [s, c, 0.0, pose[1]], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]])
+
+
+def _log_planned_footprints(rec: rr.RecordingStream, tables: Sequence[JointTable], robot: Robot) -> None:
+    """Where the tables meant each foot to land (thin, pale), beside the measured footprints."""
+    import rerun as rr
+
+    for side in SIDES:
+        prints = planned_footprints_m(tables, robot, side)
+        if prints:
+            rec.log(
+                f"world/planned_footprints/{side}",
+                rr.LineStrips3D(prints, radii=0.0015, colors=PLANNED_FOOT_COLOURS[side]),
+                static=True,
+            )
 
 
 def _log_measured_robot(rec: rr.RecordingStream, result: PlaybackResult, robot: Robot) -> None:
