@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
@@ -32,6 +32,8 @@ from runtime.soccer.field import FieldDescription, RobotPose
 from runtime.soccer.primitive import Primitive
 from runtime.soccer.strategy import Strategy
 from runtime.soccer.strategy_parameters import StrategyParameters
+from runtime.soccer.team_link import TeamLink
+from runtime.soccer.team_play import Mate
 from runtime.soccer.world_model import BallFilterParameters, WorldModel
 from runtime.table import SUFFIX, read_table
 
@@ -198,6 +200,10 @@ class Episode:
         self.kicks_played = 0
         self.wall_s: dict[str, float] = {"strategy": 0.0, "tables": 0.0, "observe": 0.0}
         """Wall time spent per part of the loop [s]; a fidelity may add its own parts."""
+        self.link: TeamLink | None = None
+        """The robot's end of its team (its messages, role and team-mates), None alone."""
+        self.obstacles: Callable[[], list[Mate]] = list
+        """Robots of the other side to keep clear of, as the team knows them (`TeamLink.keep_clear`)."""
 
     def _timed(self, part: str, started: float) -> None:
         self.wall_s[part] = self.wall_s.get(part, 0.0) + time.perf_counter() - started
@@ -284,8 +290,13 @@ class Episode:
         return ended
 
     def decide(self) -> Decision:
-        """The strategy's next decision on the world model (a team-mate may amend it)."""
-        return self.strategy.decide(self.snapshot())
+        """The strategy's next decision on the world model; in a team (`link`), kept clear of the
+        team-mates where their messages put them and of the `obstacles` (`TeamLink.keep_clear`)."""
+        decision = self.strategy.decide(self.snapshot())
+        if self.link is None:
+            return decision
+        primitives = list(self.primitives.values())
+        return self.link.keep_clear(decision, primitives, self.strategy.stays_in_play, self.obstacles())
 
     def result(self, outcome: Outcome) -> EpisodeResult:
         """The episode so far, ended with `outcome`."""

@@ -35,7 +35,7 @@ Frames and units as `runtime.sim.episode`.
 from __future__ import annotations
 
 import functools
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -57,7 +57,7 @@ from runtime.soccer.odometry import planned_robot_poses, relative_pose
 from runtime.soccer.primitive import Primitive
 from runtime.soccer.team_link import TeamLink
 from runtime.soccer.team_message import Role
-from runtime.soccer.team_play import Mate, TeamPlayParameters, give_way
+from runtime.soccer.team_play import Mate, TeamPlayParameters
 from runtime.soccer.vision import VisionConfig
 from runtime.table import JointTable
 
@@ -81,8 +81,6 @@ class TeamMember(SimulatedEpisode):
 
     def __init__(self, *args: Any, **kwargs: Any):
         super().__init__(*args, **kwargs)
-        self.obstacles: Callable[[], list[Mate]] = list
-        """Opponents to keep clear of, as the team sees them (`SimulatedTeamEpisode._opponents_seen`)."""
         self._next_message_s = 0.0
         self._planned: np.ndarray | None = None
         """R's planned poses through the table playing (`planned_robot_poses`), None between tables."""
@@ -103,20 +101,6 @@ class TeamMember(SimulatedEpisode):
         ended = super().step()
         self.tell_team()
         return ended
-
-    def decide(self) -> Decision:
-        """The strategy's decision, unless its table walks into a team-mate (`give_way`)."""
-        decision = super().decide()
-        pose = self.world_model.robot_pose
-        return give_way(
-            decision,
-            pose,
-            self.link.robot_id,
-            self.link.role or Role.ATTACKER,
-            list(self.primitives.values()),
-            [*self.link.mates(), *self.obstacles()],
-            functools.partial(self.strategy.stays_in_play, pose),
-        )
 
     def tell_team(self, pose: RobotPose | None = None) -> None:
         """Send the team message now (with `pose` instead of the pose estimate; flagged fallen while

@@ -7,7 +7,9 @@ advances event by event: the member whose clock is furthest behind takes its nex
 as it lies then; a kick moves the ball at once, at the start of the kick's table (the kinematic
 episode's own simplification). Before every decision the member reads its socket (the team-mates'
 latest messages) and takes the role `runtime.soccer.team_play.team_roles` gives it: the robot soonest
-behind the ball attacks, the others defend; after it, it sends its own message to every team-mate.
+behind the ball attacks, the others defend; a table that would walk it into a team-mate (where the
+mate's messages put it) is replaced by a step away, a way around or a wait, as in MuJoCo
+(`runtime.soccer.team_play.give_way`); after it, it sends its own message to every team-mate.
 Messages go out once per decision, seconds apart, so the world models keep team-mates for
 `TEAM_TIMEOUT_S` instead of the 2 s of a robot that sends several times a second.
 
@@ -44,6 +46,8 @@ class TeamResult:
     kicks: list[int]
     role_changes: list[tuple[float, int, Role]] = field(default_factory=list)
     final_ball_m: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    paths: list[np.ndarray] = field(default_factory=list)
+    """Per robot, (time [s], x [m], y [m]) of its true pose in F at the start and after every decision."""
 
     @property
     def scored(self) -> bool:
@@ -78,13 +82,15 @@ class KinematicTeamEpisode:
     def run(self, time_limit_s: float = 900.0, max_decisions: int = 4000) -> TeamResult:
         """Decide and act, robot by robot, until a goal, an own goal or the time limit."""
         result = TeamResult("time_out", 0.0, [0] * len(self.members))
+        paths = [[(0.0, member.robot_truth.x_m, member.robot_truth.y_m)] for member in self.members]
         links = [
             TeamLink(index, member.world_model, np.array(member.strategy.parameters.goal_m), self.team_play)
             for index, member in enumerate(self.members)
         ]
         try:
-            for link in links:
+            for link, member in zip(links, self.members, strict=True):
                 link.connect([other.port for other in links if other is not link])
+                member.link = link
             for link, member in zip(links, self.members, strict=True):
                 member.start()
                 link.send(member.time_s)
@@ -97,6 +103,7 @@ class KinematicTeamEpisode:
                 member.strategy.role = "attacker" if role is Role.ATTACKER else "defender"
                 member.ball_m = self.ball_m.copy()
                 ended = member.step()
+                paths[index].append((member.time_s, member.robot_truth.x_m, member.robot_truth.y_m))
                 self.ball_m = member.ball_m.copy()
                 link.send(member.time_s)
                 result.time_s = member.time_s
@@ -111,6 +118,7 @@ class KinematicTeamEpisode:
             (time_s, index, role) for index, link in enumerate(links) for time_s, role in link.role_changes
         )
         result.final_ball_m = self.ball_m.copy()
+        result.paths = [np.array(path) for path in paths]
         return result
 
 

@@ -11,20 +11,25 @@ that all robots count the same one as the current attacker. Each robot judges fr
 so two may both find the other faster; when nobody claims the attacker's role, the robot with the
 lowest id takes it. A robot that lies fallen says so in its messages (`send(fallen=True)`): the
 others give it no role and avoid it where it lies. Every role change is kept (`role_changes`).
+`keep_clear` amends a decision whose table would walk the robot into a team-mate (where the messages
+put it) or an obstacle (`give_way`).
 
 Frames and units: field frame F; times [s] on the robot's clock.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import functools
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 
 import numpy as np
 
+from runtime.soccer.decision import Decision
 from runtime.soccer.field import RobotPose
+from runtime.soccer.primitive import Primitive
 from runtime.soccer.team_message import LOOPBACK, Role, TeamMessage, TeamReceiver, TeamSender
-from runtime.soccer.team_play import Mate, TeamPlayParameters, team_roles
+from runtime.soccer.team_play import Mate, TeamPlayParameters, give_way, team_roles
 from runtime.soccer.world_model import WorldModel
 
 SILENT_MATE_KEPT_S = 15.0
@@ -124,6 +129,27 @@ class TeamLink:
                 velocity = (xy - [previous.x_m, previous.y_m]) / (latest.timestamp_s - previous.timestamp_s)
             mates.append(Mate(robot_id, xy, Role(latest.role), velocity, latest.fallen))
         return mates
+
+    def keep_clear(
+        self,
+        decision: Decision,
+        primitives: Sequence[Primitive],
+        allowed: Callable[[RobotPose, Primitive], bool],
+        obstacles: Sequence[Mate] = (),
+    ) -> Decision:
+        """`decision`, or instead a step away, a way around or a wait (`give_way`), from the pose
+        estimate, for this robot in its role, around the team-mates (`mates`) and the `obstacles`
+        (robots of the other side); `allowed(pose, table)`: the tables it may take (in play)."""
+        pose = self.world_model.robot_pose
+        return give_way(
+            decision,
+            pose,
+            self.robot_id,
+            self.role or Role.ATTACKER,
+            primitives,
+            [*self.mates(), *obstacles],
+            functools.partial(allowed, pose),
+        )
 
     def close(self) -> None:
         self.receiver.close()

@@ -20,6 +20,7 @@ from runtime.soccer.primitive import Primitive
 from runtime.soccer.team_link import TeamLink
 from runtime.soccer.team_message import Role, TeamReceiver, TeamSender
 from runtime.soccer.team_play import (
+    GIVE_WAY_CLEARANCE_M,
     MATE_MOTION_HORIZON_S,
     Mate,
     TeamPlayParameters,
@@ -265,3 +266,67 @@ def test_a_team_link_hears_where_its_mate_is_and_how_fast_it_walks() -> None:
     finally:
         for link in links:
             link.close()
+
+
+def _closest_on_way_m(pose: RobotPose, primitive: Primitive, xy_m: np.ndarray) -> float:
+    """The nearest R comes to `xy_m` along the table's straight way, densely sampled [m]."""
+    end = compose(pose, primitive.dx_m, primitive.dy_m, primitive.dyaw_rad)
+    s = np.linspace(0.0, 1.0, 20001)[:, None]
+    way = np.array([pose.x_m, pose.y_m]) + s * np.array([end.x_m - pose.x_m, end.y_m - pose.y_m])
+    return float(np.min(np.hypot(*(way - xy_m).T)))
+
+
+def test_a_team_member_keeps_clear_of_where_its_mates_message_puts_it() -> None:
+    """Robot 0's message over loopback UDP puts it on or near robot 1's way; each robot, its table
+    walking at the other, takes instead a table whose straight way keeps `GIVE_WAY_CLEARANCE_M` from
+    where the other's message says it is (or at least never brings it closer than now), checked on a
+    dense sampling of the way, for the robot that yields (robot 1: it steps away) and the one that
+    has the right of way (robot 0: around, or waits)."""
+    rng = np.random.default_rng(5)
+    walk = Decision("walk_forward", State.APPROACH, "approach", 0.0, 0.3)
+    worlds = [_world(RobotPose(0.0, 0.0, 0.0)), _world(RobotPose(0.0, 0.0, 0.0))]
+    links = [TeamLink(index, world, GOAL, P) for index, world in enumerate(worlds)]
+    changed = 0
+    try:
+        links[0].connect([links[1].port])
+        links[1].connect([links[0].port])
+        for trial in range(40):
+            pose = RobotPose(*rng.uniform(-2.0, 2.0, 2), rng.uniform(-math.pi, math.pi))
+            ahead = compose(
+                pose, rng.uniform(0.3, 1.5), rng.uniform(-0.4, 0.4), rng.uniform(-math.pi, math.pi)
+            )
+            for world, where in zip(worlds, (ahead, pose), strict=True):
+                world.localization.reset(where, std_xy_m=0.01, std_yaw_rad=0.01)
+                world.time_s = float(trial)
+            for link in links:
+                link.take_role(float(trial))  # nobody sees the ball: both attack, the higher id yields
+                link.send(float(trial))
+            for me, other in ((1, 0), (0, 1)):
+                deadline = time.monotonic() + 2.0
+                while links[me].received < trial + 1 and time.monotonic() < deadline:
+                    links[me].take_role(float(trial))
+                    time.sleep(0.002)
+                said = links[other].sent[-1][1]
+                mate_xy = np.array([said.x_m, said.y_m])
+                (mate,) = links[me].mates()
+                np.testing.assert_allclose(mate.xy_m, mate_xy)  # the latest message
+                mine = worlds[me].robot_pose
+                toward = replace(
+                    BY_NAME["walk_forward"], dx_m=float(np.hypot(*(mate_xy - [mine.x_m, mine.y_m]))) + 0.5
+                )
+                heading = math.atan2(mate_xy[1] - mine.y_m, mate_xy[0] - mine.x_m)
+                worlds[me].localization.reset(replace(mine, yaw_rad=heading), std_xy_m=1e-4, std_yaw_rad=1e-4)
+                mine = worlds[me].robot_pose
+                primitives = [toward, *(p for p in WALKS if p.name != "walk_forward")]
+                kept = links[me].keep_clear(walk, primitives, lambda _pose, _table: True)
+                now = float(np.hypot(*(mate_xy - [mine.x_m, mine.y_m])))
+                assert _closest_on_way_m(mine, toward, mate_xy) < min(GIVE_WAY_CLEARANCE_M, now)  # blocked
+                if kept.table is not None:
+                    chosen = next(p for p in primitives if p.name == kept.table)
+                    closest = _closest_on_way_m(mine, chosen, mate_xy)
+                    assert closest >= min(GIVE_WAY_CLEARANCE_M, now) - 1e-6, (me, kept, closest, now)
+                changed += kept.table != "walk_forward"
+    finally:
+        for link in links:
+            link.close()
+    assert changed == 80  # no walk into the mate was played
