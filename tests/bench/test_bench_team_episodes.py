@@ -71,7 +71,7 @@ def test_two_robots_against_an_opponent(soccer_tables: Path, tmp_path: Path) -> 
     contacts = [c for e in episodes for c in e["team"]["contacts"]]
     with_opponent = sum(max(c[2], c[3]) >= team for c in contacts)
     opponent_falls = [
-        (e["index"], o["fell_s"]) for e in episodes for o in e["team"]["opponents"] if o["fell_s"]
+        (e["index"], o["fell_s"]) for e in episodes for o in e["team"]["opponents"] if o["fell_s"] is not None
     ]
     print(
         f"two robots and an opponent: {len(times)} of {EPISODES} goals, median "
