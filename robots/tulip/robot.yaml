@@ -121,6 +121,8 @@ stabilizer:
   load_force_gain: 1.0
   load_force_time_constant_s: 0.03
   trusted_load_share: 0.7
+  torque_scale_time_constant_s: 0.5
+  torque_scale_range: [0.5, 1.5]
   attitude_kp_rad_s: 1.0
   attitude_ki_rad_s2: 0.3
   max_sensor_force_N: 900

@@ -37,6 +37,8 @@ from controllers.load_transfer import (
     update_load_transfer,
 )
 from controllers.stabilizer import GAINS, MEASURED, ROW, STATE, StabilizerGains
+from controllers.torque_observer import SCALE as TORQUE_SCALE_SCALE
+from controllers.torque_observer import TORQUE_SCALE, TorqueScaleObserver, scale_command, update_torque_scale
 from runtime.backend import RobotState
 from runtime.balance import kinematics as kin
 from runtime.balance.estimation import (
@@ -107,6 +109,7 @@ KINEMATICS_AT, KINEMATICS_END = WORK.add(KINEMATICS.size), WORK.size
 PLANNED_AT, PLANNED_END = WORK.add(KINEMATICS.size), WORK.size
 LOOP_AT, LOOP_END = WORK.add(LOOP.size), WORK.size
 LOAD_TRANSFER_AT, LOAD_TRANSFER_END = WORK.add(LOAD_TRANSFER.size), WORK.size
+TORQUE_SCALE_AT, TORQUE_SCALE_END = WORK.add(TORQUE_SCALE.size), WORK.size
 
 JOINT_ROWS = Layout()
 """Rows of the per-joint array (robot joint order)."""
@@ -121,6 +124,8 @@ DELTA_Q = JOINT_ROWS.add()
 """The last corrections of q_d [rad]."""
 DELTA_TAU = JOINT_ROWS.add()
 """The last corrections of the feed-forward [N·m]."""
+TORQUE_LIMIT = JOINT_ROWS.add()
+"""Each joint's torque limit [N·m]."""
 
 RANGE_FAULT = 1
 """`tick`'s answer for a reading out of range; STUCK_FAULT + i for stuck sensor i (`check_stuck`)."""
@@ -197,6 +202,12 @@ class BalanceLoop:
             period_s,
             block=work[LOAD_TRANSFER_AT:LOAD_TRANSFER_END],
         )
+        self.torque_scale = TorqueScaleObserver(
+            config.torque_scale_time_constant_s,
+            config.torque_scale_range,
+            period_s,
+            block=work[TORQUE_SCALE_AT:TORQUE_SCALE_END],
+        )
         self.tree, work[KINEMATICS_AT:KINEMATICS_END] = kinematic_tree(robot)
         work[PLANNED_AT:PLANNED_END] = work[KINEMATICS_AT:KINEMATICS_END]
         loop = work[LOOP_AT:LOOP_END]
@@ -212,6 +223,7 @@ class BalanceLoop:
         joints[COMPLIANT_KP], joints[COMPLIANT_KD] = compliant_gains(robot, config)
         joints[STIFF_KP], joints[STIFF_KD] = robot.kp_Nm_per_rad, robot.kd_Nms_per_rad
         joints[FRICTION] = robot.friction_Nm
+        joints[TORQUE_LIMIT] = robot.limits.torque_Nm
         self.compliant_kp, self.compliant_kd = joints[COMPLIANT_KP], joints[COMPLIANT_KD]
         self.stiff_kp, self.stiff_kd = joints[STIFF_KP], joints[STIFF_KD]
         self.kp, self.kd = joints[KP], joints[KD]
@@ -264,6 +276,7 @@ class BalanceLoop:
         self.contacts.reset()
         self.stuck.reset()
         self.load_transfer.reset()
+        self.torque_scale.reset()
         self._loop[SWING_TWIST : SWING_TWIST + 12] = 0.0
         self._loop[SWING_HOLD : SWING_HOLD + 2] = 0.0
         self._reset_gains()
@@ -304,8 +317,11 @@ def tick(
         code = sensor_fault(work, q_rad, gyro_rad_s, accel_m_s2, force_N)
         if code:
             loop[FAULTED] = 1.0
+    scale = work[TORQUE_SCALE_AT:TORQUE_SCALE_END]
     if loop[FAULTED] > 0.0:
         fade_out(loop, joints, q_d, tau_Nm)
+        theta = 1.0 + loop[FADE] * (1.0 / scale[TORQUE_SCALE_SCALE] - 1.0)
+        scale_command(theta, joints[KP], joints[KD], joints[KP], joints[KD], tau_Nm)
         return code
     measure_inputs(work, tree, plan, k, q_rad, qd_rad_s, gyro_rad_s, accel_m_s2, force_N)
     state = work[STATE_AT:STATE_END]
@@ -323,6 +339,12 @@ def tick(
     corrections(work, joints, tree, plan, k, q_d, qd_d)
     q_d += joints[DELTA_Q]
     tau_Nm += joints[DELTA_TAU]
+    legs = loop[LEG : LEG + 12]
+    compliant_kp, compliant_kd = joints[COMPLIANT_KP], joints[COMPLIANT_KD]
+    estimate = update_torque_scale(
+        scale, legs, compliant_kp, compliant_kd, joints[TORQUE_LIMIT], q_d, qd_d, q_rad, qd_rad_s, tau_Nm
+    )
+    scale_command(1.0 / estimate, compliant_kp, compliant_kd, joints[KP], joints[KD], tau_Nm)
     return 0
 
 

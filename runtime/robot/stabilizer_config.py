@@ -66,6 +66,14 @@ class StabilizerConfig(StrictModel):
         "together read at least this share of the robot's weight (a load between the corner sensors "
         "is unseen)."
     )
+    torque_scale_time_constant_s: PositiveReal = Field(
+        description="Time constant T of the motors' torque-constant estimate (least squares of the "
+        "planned leg torques against the commanded ones, with forgetting over T) [s]."
+    )
+    torque_scale_range: Pair = Field(
+        description="(lowest, highest) torque scale the estimate may take; every command is divided by "
+        "it ((1, 1): off)."
+    )
     attitude_kp_rad_s: PositiveReal = Field(description="Attitude estimator: accelerometer gain [rad/s].")
     attitude_ki_rad_s2: NonNegativeReal = Field(description="Attitude estimator: gyro bias gain [rad/s²].")
     max_sensor_force_N: PositiveReal = Field(
@@ -84,5 +92,11 @@ class StabilizerConfig(StrictModel):
             raise ValueError(
                 f"liftoff_force_N ({self.liftoff_force_N:g}) must be below touchdown_force_N "
                 f"({self.touchdown_force_N:g}): contact detection needs hysteresis"
+            )
+        low, high = self.torque_scale_range
+        if not 0 < low <= 1 <= high:
+            raise ValueError(
+                f"torque_scale_range ({low:g}, {high:g}) must hold 1 and stay above 0: the nominal "
+                "torque scale is 1"
             )
         return self
