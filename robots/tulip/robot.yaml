@@ -122,7 +122,11 @@ stabilizer:
   load_force_time_constant_s: 0.03
   trusted_load_share: 0.7
   torque_scale_time_constant_s: 0.5
-  torque_scale_range: [0.5, 1.5]
+  torque_scale_range: [0.5, 1.0]
+  blind_load_margin_N: 60
+  load_estimate_time_constant_s: 0.01
+  sole_tilt_time_constant_s: 0.05
+  max_sole_tilt_rad: 0.15
   attitude_kp_rad_s: 1.0
   attitude_ki_rad_s2: 0.3
   max_sensor_force_N: 900

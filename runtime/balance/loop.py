@@ -41,6 +41,15 @@ from controllers.torque_observer import SCALE as TORQUE_SCALE_SCALE
 from controllers.torque_observer import TORQUE_SCALE, TorqueScaleObserver, scale_command, update_torque_scale
 from runtime.backend import RobotState
 from runtime.balance import kinematics as kin
+from runtime.balance.contact_estimate import (
+    BLEND,
+    CONTACT_ESTIMATE,
+    MARGIN,
+    TOUCHDOWN,
+    reset_contact_estimate,
+    stand_in_for_blind_sensors,
+    update_load_estimate,
+)
 from runtime.balance.estimation import (
     ATTITUDE,
     CONTACTS,
@@ -53,6 +62,9 @@ from runtime.balance.estimation import pitch_rad as estimated_pitch_rad
 from runtime.balance.estimation import roll_rad as estimated_roll_rad
 from runtime.balance.kinematics import KINEMATICS, kinematic_tree, measure, planned_sole_poses
 from runtime.balance.plan import BalancePlan
+from runtime.balance.sole_tilt import BLEND as SOLE_TILT_BLEND
+from runtime.balance.sole_tilt import LIMIT as SOLE_TILT_LIMIT
+from runtime.balance.sole_tilt import SOLE_TILT, add_sole_tilt, reset_sole_tilt, update_sole_tilt
 from runtime.balance.stuck_sensors import STUCK, StuckSensors, check_stuck, stuck_message
 from runtime.errors import ConfigurationError, InputError
 from runtime.joint_control import GravitySource
@@ -110,6 +122,8 @@ PLANNED_AT, PLANNED_END = WORK.add(KINEMATICS.size), WORK.size
 LOOP_AT, LOOP_END = WORK.add(LOOP.size), WORK.size
 LOAD_TRANSFER_AT, LOAD_TRANSFER_END = WORK.add(LOAD_TRANSFER.size), WORK.size
 TORQUE_SCALE_AT, TORQUE_SCALE_END = WORK.add(TORQUE_SCALE.size), WORK.size
+CONTACT_ESTIMATE_AT, CONTACT_ESTIMATE_END = WORK.add(CONTACT_ESTIMATE.size), WORK.size
+SOLE_TILT_AT, SOLE_TILT_END = WORK.add(SOLE_TILT.size), WORK.size
 
 JOINT_ROWS = Layout()
 """Rows of the per-joint array (robot joint order)."""
@@ -208,6 +222,15 @@ class BalanceLoop:
             period_s,
             block=work[TORQUE_SCALE_AT:TORQUE_SCALE_END],
         )
+        self.contact_estimate = work[CONTACT_ESTIMATE_AT:CONTACT_ESTIMATE_END]
+        """Each foot's load from its leg's joint torques (`runtime.balance.contact_estimate`)."""
+        self.contact_estimate[BLEND] = min(1.0, period_s / config.load_estimate_time_constant_s)
+        self.contact_estimate[MARGIN] = config.blind_load_margin_N
+        self.contact_estimate[TOUCHDOWN] = config.touchdown_force_N
+        self.sole_tilt = work[SOLE_TILT_AT:SOLE_TILT_END]
+        """Each loaded sole's tilt taken into its leg (`runtime.balance.sole_tilt`)."""
+        self.sole_tilt[SOLE_TILT_BLEND] = min(1.0, period_s / config.sole_tilt_time_constant_s)
+        self.sole_tilt[SOLE_TILT_LIMIT] = config.max_sole_tilt_rad
         self.tree, work[KINEMATICS_AT:KINEMATICS_END] = kinematic_tree(robot)
         work[PLANNED_AT:PLANNED_END] = work[KINEMATICS_AT:KINEMATICS_END]
         loop = work[LOOP_AT:LOOP_END]
@@ -277,6 +300,8 @@ class BalanceLoop:
         self.stuck.reset()
         self.load_transfer.reset()
         self.torque_scale.reset()
+        reset_contact_estimate(self.contact_estimate)
+        reset_sole_tilt(self.sole_tilt)
         self._loop[SWING_TWIST : SWING_TWIST + 12] = 0.0
         self._loop[SWING_HOLD : SWING_HOLD + 2] = 0.0
         self._reset_gains()
@@ -344,8 +369,45 @@ def tick(
     estimate = update_torque_scale(
         scale, legs, compliant_kp, compliant_kd, joints[TORQUE_LIMIT], q_d, qd_d, q_rad, qd_rad_s, tau_Nm
     )
+    estimate_loads(work, joints, plan, k, q_d, qd_d, q_rad, qd_rad_s)
     scale_command(1.0 / estimate, compliant_kp, compliant_kd, joints[KP], joints[KD], tau_Nm)
     return 0
+
+
+@compiled
+def estimate_loads(
+    work: np.ndarray,
+    joints: np.ndarray,
+    plan: np.ndarray,
+    k: int,
+    q_d: np.ndarray,
+    qd_d: np.ndarray,
+    q_rad: np.ndarray,
+    qd_rad_s: np.ndarray,
+) -> None:
+    """Each foot's vertical load from what its leg's joints exert beyond the feed-forward this
+    period (the PD on the corrected `q_d` [rad], `qd_d` [rad/s] and the corrections' torques;
+    `runtime.balance.contact_estimate`), for the next period's measured loads."""
+    loop = work[LOOP_AT:LOOP_END]
+    block = work[KINEMATICS_AT:KINEMATICS_END]
+    t = loop[TILT : TILT + 9]
+    weight = work[GAINS_AT + law.MASS] * law.GRAVITY_M_S2
+    share = plan[k, law.PLAN_RIGHT_SHARE]
+    vertical = loop[TWIST : TWIST + 6]
+    extra = loop[LEG_TORQUE : LEG_TORQUE + 6]
+    for j in range(2):
+        vertical[0], vertical[1], vertical[2] = t[6], t[7], t[8]  # the level vertical in B
+        vertical[3] = vertical[4] = vertical[5] = 0.0
+        solve6(block[kin.JACOBIAN + 36 * j : kin.JACOBIAN + 36 * j + 36], vertical, loop[SOLVE : SOLVE + 42])
+        for r in range(6):
+            i = int(loop[LEG + 6 * j + r])
+            extra[r] = (
+                joints[COMPLIANT_KP, i] * (q_d[i] - q_rad[i])
+                + joints[COMPLIANT_KD, i] * (qd_d[i] - qd_rad_s[i])
+                + joints[DELTA_TAU, i]
+            )
+        planned = (share if j == 1 else 1.0 - share) * weight
+        update_load_estimate(work[CONTACT_ESTIMATE_AT:CONTACT_ESTIMATE_END], j, vertical, extra, planned)
 
 
 @compiled
@@ -446,6 +508,15 @@ def measure_inputs(
         f = force_N[4 * j] + force_N[4 * j + 1] + force_N[4 * j + 2] + force_N[4 * j + 3]
         m[law.FORCE + j] = f
         m[law.IN_CONTACT + j] = 1.0 if update_contact(contacts, j, f) else 0.0
+    stand_in_for_blind_sensors(
+        work[CONTACT_ESTIMATE_AT:CONTACT_ESTIMATE_END],
+        m[law.FORCE : law.FORCE + 2],
+        m[law.IN_CONTACT : law.IN_CONTACT + 2],
+    )
+    for j in range(2):
+        resting = plan[k, law.PLAN_CONTACT + j] > 0.0 and m[law.IN_CONTACT + j] > 0.0
+        sole = kin.SOLE_POSE + 12 * j
+        update_sole_tilt(work[SOLE_TILT_AT:SOLE_TILT_END], j, resting, t, block[sole : sole + 12])
 
 
 @compiled
@@ -481,6 +552,7 @@ def corrections(
         twist[1] = t[1] * lx + t[4] * ly + t[7] * z
         twist[2] = t[2] * lx + t[5] * ly + t[8] * z
         twist[3:] = 0.0
+        add_sole_tilt(work[SOLE_TILT_AT:SOLE_TILT_END], j, t, twist)
         hold = loop[SWING_HOLD + j]
         for r in range(6):
             twist[r] += loop[SWING_TWIST + 6 * j + r] * hold

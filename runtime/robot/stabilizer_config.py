@@ -74,6 +74,20 @@ class StabilizerConfig(StrictModel):
         description="(lowest, highest) torque scale the estimate may take; every command is divided by "
         "it ((1, 1): off)."
     )
+    blind_load_margin_N: NonNegativeReal = Field(
+        description="A foot's load estimated from its leg's joint torques stands in for its corner "
+        "sensors' reading where it exceeds the reading by this (a load between the sensors) [N]."
+    )
+    load_estimate_time_constant_s: PositiveReal = Field(
+        description="Time constant of the low-pass filter on that estimate [s]."
+    )
+    sole_tilt_time_constant_s: PositiveReal = Field(
+        description="Time constant with which a loaded sole's measured tilt enters its leg's "
+        "targets (a sole resting on an edge or a slope) [s]."
+    )
+    max_sole_tilt_rad: NonNegativeReal = Field(
+        description="Largest sole tilt taken into the leg's targets (0: off) [rad]."
+    )
     attitude_kp_rad_s: PositiveReal = Field(description="Attitude estimator: accelerometer gain [rad/s].")
     attitude_ki_rad_s2: NonNegativeReal = Field(description="Attitude estimator: gyro bias gain [rad/s²].")
     max_sensor_force_N: PositiveReal = Field(
