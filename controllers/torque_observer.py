@@ -104,7 +104,7 @@ def scale_command(
 
 
 class TorqueScaleObserver:
-    """The torque scale estimate ŝ (`update` each period); the state lives in a `TORQUE_SCALE` block
+    """The torque scale estimate ŝ (`update_torque_scale` each period); the state lives in a `TORQUE_SCALE` block
     (the balance loop's buffer, or its own)."""
 
     def __init__(
@@ -126,29 +126,3 @@ class TorqueScaleObserver:
 
     def reset(self) -> None:
         reset_torque_scale(self.block)
-
-    def update(
-        self,
-        legs: np.ndarray,
-        kp_Nm_per_rad: np.ndarray,
-        kd_Nms_per_rad: np.ndarray,
-        limit_Nm: np.ndarray,
-        q_d_rad: np.ndarray,
-        qd_d_rad_s: np.ndarray,
-        q_rad: np.ndarray,
-        qd_rad_s: np.ndarray,
-        tau_feedforward_Nm: np.ndarray,
-    ) -> float:
-        """One period (`update_torque_scale`); answers ŝ."""
-        return update_torque_scale(
-            self.block,
-            np.asarray(legs, dtype=float),
-            kp_Nm_per_rad,
-            kd_Nms_per_rad,
-            limit_Nm,
-            q_d_rad,
-            qd_d_rad_s,
-            q_rad,
-            qd_rad_s,
-            tau_feedforward_Nm,
-        )

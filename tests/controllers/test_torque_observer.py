@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from controllers.torque_observer import TorqueScaleObserver, scale_command
+from controllers.torque_observer import TorqueScaleObserver, scale_command, update_torque_scale
 
 PERIOD_S = 0.001
 SUBSTEPS = 10
@@ -31,8 +31,17 @@ def _run(scale: float, seconds: float, limit_Nm: float = 1e6) -> tuple[np.ndarra
     thetas, commands = [], []
     for _ in range(round(seconds / PERIOD_S)):
         feedforward = np.array([LOAD_NM])
-        estimate = observer.update(
-            np.array([0]), kp, kd, limit, zero, zero, np.array([q]), np.array([qd]), feedforward
+        estimate = update_torque_scale(
+            observer.block,
+            np.array([0.0]),
+            kp,
+            kd,
+            limit,
+            zero,
+            zero,
+            np.array([q]),
+            np.array([qd]),
+            feedforward,
         )
         theta = 1.0 / estimate
         gains_kp, gains_kd = np.zeros(1), np.zeros(1)
