@@ -40,6 +40,8 @@ SCALE = TORQUE_SCALE.add()
 """ŝ: the estimated torque scale."""
 STARTED = TORQUE_SCALE.add()
 """N and D hold their prior (the first period's need)."""
+HOLD_ERROR = TORQUE_SCALE.add()
+"""The estimate holds while the stabilizer's DCM error is beyond this [m] (a push, not the motors)."""
 
 
 @compiled
@@ -62,10 +64,15 @@ def update_torque_scale(
     q_rad: np.ndarray,
     qd_rad_s: np.ndarray,
     tau_feedforward_Nm: np.ndarray,
+    dcm_error_m: float,
 ) -> float:
     """One period: the command this period's row will send, c = θ (τ_ff + PD) with θ = 1/ŝ of the
     last period, against the need τ_ff, over the joints `legs` (robot indices, as floats); answers
-    the new ŝ. The gains are the unscaled ones [N·m/rad], [N·m·s/rad]; `limit_Nm` each joint's."""
+    the new ŝ. The gains are the unscaled ones [N·m/rad], [N·m·s/rad]; `limit_Nm` each joint's. While
+    the stabilizer's DCM error `dcm_error_m` [m] is beyond the hold error the robot is not following
+    its plan (a push): the estimate holds."""
+    if block[STARTED] > 0.0 and dcm_error_m > block[HOLD_ERROR]:
+        return block[SCALE]
     theta = 1.0 / block[SCALE]
     need = delivered = 0.0
     for index in legs:
@@ -111,10 +118,12 @@ class TorqueScaleObserver:
         self,
         time_constant_s: float,
         scale_range: tuple[float, float],
+        hold_error_m: float,
         period_s: float,
         block: np.ndarray | None = None,
     ):
         self.block = np.zeros(TORQUE_SCALE.size) if block is None else block
+        self.block[HOLD_ERROR] = hold_error_m
         self.block[BLEND] = min(1.0, period_s / time_constant_s)
         self.block[MIN_SCALE], self.block[MAX_SCALE] = scale_range
         self.reset()

@@ -123,10 +123,12 @@ stabilizer:
   trusted_load_share: 0.7
   torque_scale_time_constant_s: 0.5
   torque_scale_range: [0.5, 1.0]
+  torque_scale_hold_dcm_error_m: 0.02
   blind_load_margin_N: 60
   load_estimate_time_constant_s: 0.01
   sole_tilt_time_constant_s: 0.05
   max_sole_tilt_rad: 0.15
+  sole_tilt_deadband_rad: 0.035
   attitude_kp_rad_s: 1.0
   attitude_ki_rad_s2: 0.3
   max_sensor_force_N: 900

@@ -46,6 +46,7 @@ from runtime.balance.contact_estimate import (
     CONTACT_ESTIMATE,
     MARGIN,
     TOUCHDOWN,
+    USED,
     reset_contact_estimate,
     stand_in_for_blind_sensors,
     update_load_estimate,
@@ -63,6 +64,7 @@ from runtime.balance.estimation import roll_rad as estimated_roll_rad
 from runtime.balance.kinematics import KINEMATICS, kinematic_tree, measure, planned_sole_poses
 from runtime.balance.plan import BalancePlan
 from runtime.balance.sole_tilt import BLEND as SOLE_TILT_BLEND
+from runtime.balance.sole_tilt import DEADBAND as SOLE_TILT_DEADBAND
 from runtime.balance.sole_tilt import LIMIT as SOLE_TILT_LIMIT
 from runtime.balance.sole_tilt import SOLE_TILT, add_sole_tilt, reset_sole_tilt, update_sole_tilt
 from runtime.balance.stuck_sensors import STUCK, StuckSensors, check_stuck, stuck_message
@@ -219,6 +221,7 @@ class BalanceLoop:
         self.torque_scale = TorqueScaleObserver(
             config.torque_scale_time_constant_s,
             config.torque_scale_range,
+            config.torque_scale_hold_dcm_error_m,
             period_s,
             block=work[TORQUE_SCALE_AT:TORQUE_SCALE_END],
         )
@@ -231,6 +234,7 @@ class BalanceLoop:
         """Each loaded sole's tilt taken into its leg (`runtime.balance.sole_tilt`)."""
         self.sole_tilt[SOLE_TILT_BLEND] = min(1.0, period_s / config.sole_tilt_time_constant_s)
         self.sole_tilt[SOLE_TILT_LIMIT] = config.max_sole_tilt_rad
+        self.sole_tilt[SOLE_TILT_DEADBAND] = config.sole_tilt_deadband_rad
         self.tree, work[KINEMATICS_AT:KINEMATICS_END] = kinematic_tree(robot)
         work[PLANNED_AT:PLANNED_END] = work[KINEMATICS_AT:KINEMATICS_END]
         loop = work[LOOP_AT:LOOP_END]
@@ -367,7 +371,17 @@ def tick(
     legs = loop[LEG : LEG + 12]
     compliant_kp, compliant_kd = joints[COMPLIANT_KP], joints[COMPLIANT_KD]
     estimate = update_torque_scale(
-        scale, legs, compliant_kp, compliant_kd, joints[TORQUE_LIMIT], q_d, qd_d, q_rad, qd_rad_s, tau_Nm
+        scale,
+        legs,
+        compliant_kp,
+        compliant_kd,
+        joints[TORQUE_LIMIT],
+        q_d,
+        qd_d,
+        q_rad,
+        qd_rad_s,
+        tau_Nm,
+        math.hypot(state[law.DCM_ERROR], state[law.DCM_ERROR + 1]),
     )
     estimate_loads(work, joints, plan, k, q_d, qd_d, q_rad, qd_rad_s)
     scale_command(1.0 / estimate, compliant_kp, compliant_kd, joints[KP], joints[KD], tau_Nm)
@@ -515,8 +529,9 @@ def measure_inputs(
     )
     for j in range(2):
         resting = plan[k, law.PLAN_CONTACT + j] > 0.0 and m[law.IN_CONTACT + j] > 0.0
+        on_edge = work[CONTACT_ESTIMATE_AT + USED + j] > 0.0  # its load between the corner sensors
         sole = kin.SOLE_POSE + 12 * j
-        update_sole_tilt(work[SOLE_TILT_AT:SOLE_TILT_END], j, resting, t, block[sole : sole + 12])
+        update_sole_tilt(work[SOLE_TILT_AT:SOLE_TILT_END], j, resting, on_edge, t, block[sole : sole + 12])
 
 
 @compiled

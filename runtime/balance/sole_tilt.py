@@ -30,6 +30,8 @@ BLEND = SOLE_TILT.add()
 """The filter's step: min(1, period / time constant)."""
 LIMIT = SOLE_TILT.add()
 """Largest tilt taken in [rad]."""
+DEADBAND = SOLE_TILT.add()
+"""Of a sole whose load the corner sensors read, only the tilt beyond this is taken in [rad]."""
 ROTATION = SOLE_TILT.add(2, 3)
 """Each sole's commanded tilt (left, right), a rotation vector in the level frame [rad]."""
 
@@ -42,10 +44,11 @@ def reset_sole_tilt(block: np.ndarray) -> None:
 
 @compiled
 def update_sole_tilt(
-    block: np.ndarray, j: int, resting: bool, tilt: np.ndarray, sole_pose: np.ndarray
+    block: np.ndarray, j: int, resting: bool, on_edge: bool, tilt: np.ndarray, sole_pose: np.ndarray
 ) -> None:
     """One period for sole j: toward its measured tilt while `resting` (planned down and touching),
-    else toward flat. `tilt` is the (3, 3) Ry(pitch) Rx(roll) of the torso, row-major (9,);
+    else toward flat; all of it where the sole rests `on_edge` (its load between the corner sensors),
+    else only what exceeds the deadband (a foot rolling on its own edge is not a tilted ground). `tilt` is the (3, 3) Ry(pitch) Rx(roll) of the torso, row-major (9,);
     `sole_pose` the sole's (3, 4) pose in the torso frame, row-major (12,)."""
     x = y = 0.0
     if resting:
@@ -54,8 +57,9 @@ def update_sole_tilt(
         zy = tilt[3] * sole_pose[2] + tilt[4] * sole_pose[6] + tilt[5] * sole_pose[10]
         x, y = -zy, zx
         size = math.hypot(x, y)
-        if size > block[LIMIT]:
-            x, y = x * block[LIMIT] / size, y * block[LIMIT] / size
+        dead = 0.0 if on_edge else block[DEADBAND]
+        taken = min(max(size - dead, 0.0), block[LIMIT])
+        x, y = (x * taken / size, y * taken / size) if size > 0.0 else (0.0, 0.0)
     at = ROTATION + 3 * j
     block[at] += block[BLEND] * (x - block[at])
     block[at + 1] += block[BLEND] * (y - block[at + 1])

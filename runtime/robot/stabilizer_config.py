@@ -74,6 +74,10 @@ class StabilizerConfig(StrictModel):
         description="(lowest, highest) torque scale the estimate may take; every command is divided by "
         "it ((1, 1): off)."
     )
+    torque_scale_hold_dcm_error_m: PositiveReal = Field(
+        description="The torque-constant estimate holds while the DCM error is beyond this (a push, "
+        "not the motors) [m]."
+    )
     blind_load_margin_N: NonNegativeReal = Field(
         description="A foot's load estimated from its leg's joint torques stands in for its corner "
         "sensors' reading where it exceeds the reading by this (a load between the sensors) [N]."
@@ -87,6 +91,10 @@ class StabilizerConfig(StrictModel):
     )
     max_sole_tilt_rad: NonNegativeReal = Field(
         description="Largest sole tilt taken into the leg's targets (0: off) [rad]."
+    )
+    sole_tilt_deadband_rad: NonNegativeReal = Field(
+        description="Of a sole whose load its corner sensors read, only the tilt beyond this enters its "
+        "leg's targets (a foot rolling on its own edge is not a tilted ground) [rad]."
     )
     attitude_kp_rad_s: PositiveReal = Field(description="Attitude estimator: accelerometer gain [rad/s].")
     attitude_ki_rad_s2: NonNegativeReal = Field(description="Attitude estimator: gyro bias gain [rad/s²].")

@@ -21,7 +21,7 @@ TIME_CONSTANT_S = 0.5
 def _run(scale: float, seconds: float, limit_Nm: float = 1e6) -> tuple[np.ndarray, np.ndarray, float]:
     """θ = 1/ŝ per period, the command sent, and the largest |q̇| [rad/s], of the plant
     I q̈ = s · clip(θ (τ_ff + kp (0 − q) − kd q̇)) − τ_load, starting at rest on its target."""
-    observer = TorqueScaleObserver(TIME_CONSTANT_S, (0.5, 1.5), PERIOD_S)
+    observer = TorqueScaleObserver(TIME_CONSTANT_S, (0.5, 1.5), 0.02, PERIOD_S)
     kp = np.array([INERTIA_KGM2 * OMEGA_RAD_S**2])
     kd = np.array([2 * ZETA * INERTIA_KGM2 * OMEGA_RAD_S])
     limit = np.array([limit_Nm])
@@ -42,6 +42,7 @@ def _run(scale: float, seconds: float, limit_Nm: float = 1e6) -> tuple[np.ndarra
             np.array([q]),
             np.array([qd]),
             feedforward,
+            0.0,  # no DCM error: the robot follows its plan
         )
         theta = 1.0 / estimate
         gains_kp, gains_kd = np.zeros(1), np.zeros(1)
