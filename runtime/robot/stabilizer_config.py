@@ -66,6 +66,36 @@ class StabilizerConfig(StrictModel):
         "together read at least this share of the robot's weight (a load between the corner sensors "
         "is unseen)."
     )
+    torque_scale_time_constant_s: PositiveReal = Field(
+        description="Time constant T of the motors' torque-constant estimate (least squares of the "
+        "planned leg torques against the commanded ones, with forgetting over T) [s]."
+    )
+    torque_scale_range: Pair = Field(
+        description="(lowest, highest) torque scale the estimate may take; every command is divided by "
+        "it ((1, 1): off)."
+    )
+    torque_scale_hold_dcm_error_m: PositiveReal = Field(
+        description="The torque-constant estimate holds while the DCM error is beyond this (a push, "
+        "not the motors) [m]."
+    )
+    blind_load_margin_N: NonNegativeReal = Field(
+        description="A foot's load estimated from its leg's joint torques stands in for its corner "
+        "sensors' reading where it exceeds the reading by this (a load between the sensors) [N]."
+    )
+    load_estimate_time_constant_s: PositiveReal = Field(
+        description="Time constant of the low-pass filter on that estimate [s]."
+    )
+    sole_tilt_time_constant_s: PositiveReal = Field(
+        description="Time constant with which a loaded sole's measured tilt enters its leg's "
+        "targets (a sole resting on an edge or a slope) [s]."
+    )
+    max_sole_tilt_rad: NonNegativeReal = Field(
+        description="Largest sole tilt taken into the leg's targets (0: off) [rad]."
+    )
+    sole_tilt_deadband_rad: NonNegativeReal = Field(
+        description="Of a sole whose load its corner sensors read, only the tilt beyond this enters its "
+        "leg's targets (a foot rolling on its own edge is not a tilted ground) [rad]."
+    )
     attitude_kp_rad_s: PositiveReal = Field(description="Attitude estimator: accelerometer gain [rad/s].")
     attitude_ki_rad_s2: NonNegativeReal = Field(description="Attitude estimator: gyro bias gain [rad/s²].")
     max_sensor_force_N: PositiveReal = Field(
@@ -84,5 +114,11 @@ class StabilizerConfig(StrictModel):
             raise ValueError(
                 f"liftoff_force_N ({self.liftoff_force_N:g}) must be below touchdown_force_N "
                 f"({self.touchdown_force_N:g}): contact detection needs hysteresis"
+            )
+        low, high = self.torque_scale_range
+        if not 0 < low <= 1 <= high:
+            raise ValueError(
+                f"torque_scale_range ({low:g}, {high:g}) must hold 1 and stay above 0: the nominal "
+                "torque scale is 1"
             )
         return self
