@@ -4,12 +4,12 @@ dynamics with that external force, and the filtered load change against its clos
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
 
 from controllers.load_transfer import LoadTransfer, leg_torque_of_sole_force_Nm
 from runtime.balance.kinematics import MeasuredKinematics
 from runtime.robot.model import Robot
 from runtime.robot.side import SIDES
+from tests.sole_wrench import leg_torque_of_sole_wrench_Nm, random_floating_posture
 
 
 def test_leg_torque_of_a_sole_force_is_the_inverse_dynamics_of_that_force(tulip: Robot) -> None:
@@ -17,30 +17,12 @@ def test_leg_torque_of_a_sole_force_is_the_inverse_dynamics_of_that_force(tulip:
     rest at the origin (the frame the measured kinematics work in), at random postures and forces."""
     rng = np.random.default_rng(3)
     kinematics = MeasuredKinematics(tulip)
-    model = tulip.pinocchio_floating_base
-    data = model.createData()
     out = np.zeros(6)
     for _ in range(5):
-        q_rad = tulip.q_standing_rad + rng.uniform(-0.2, 0.2, tulip.nq)
-        kinematics.update(q_rad, np.zeros(tulip.nq))
-        q = pin.neutral(model)
-        for i, name in enumerate(tulip.joint_names):
-            q[model.joints[model.getJointId(name)].idx_q] = q_rad[i]
-        zero = np.zeros(model.nv)
+        q = random_floating_posture(tulip, kinematics, rng)
         for j, side in enumerate(SIDES):
             force_N = rng.uniform(-100.0, 100.0, 3)
-            frame = model.frames[model.getFrameId(tulip.sole_frame(side))]
-            pin.framesForwardKinematics(model, data, q)
-            joint_to_world = data.oMi[frame.parentJoint]
-            sole_in_world = data.oMf[model.getFrameId(tulip.sole_frame(side))].translation
-            # the force at the sole origin, as a spatial force in the parent joint's local frame
-            wrench_world = pin.Force(force_N, np.cross(sole_in_world, force_N))
-            external = [pin.Force.Zero() for _ in range(model.njoints)]
-            external[frame.parentJoint] = joint_to_world.actInv(wrench_world)
-            with_force = pin.rnea(model, data, q, zero, zero, external)
-            without = pin.rnea(model, data, q, zero, zero)
-            columns = [model.joints[model.getJointId(n)].idx_v for n in tulip.leg_joints(side)]
-            expected = (with_force - without)[columns]
+            expected = leg_torque_of_sole_wrench_Nm(tulip, q, side, force_N, np.zeros(3))
             got = leg_torque_of_sole_force_Nm(kinematics.legs[j].jacobian_sole_in_base, force_N, out)
             assert np.allclose(got, expected, atol=1e-9), (side, got, expected)
 

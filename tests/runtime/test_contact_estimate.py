@@ -4,7 +4,6 @@ inverse dynamics with a known wrench on the sole, and the stand-in for blind cor
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
 
 from runtime.balance.contact_estimate import (
     BLEND,
@@ -19,6 +18,7 @@ from runtime.balance.kinematics import MeasuredKinematics
 from runtime.balance.loop import solve6
 from runtime.robot.model import Robot
 from runtime.robot.side import SIDES
+from tests.sole_wrench import leg_torque_of_sole_wrench_Nm, random_floating_posture
 
 
 def test_the_load_estimate_is_the_vertical_force_whose_torques_the_leg_exerts(tulip: Robot) -> None:
@@ -26,31 +26,15 @@ def test_the_load_estimate_is_the_vertical_force_whose_torques_the_leg_exerts(tu
     torso at rest at the origin: the estimate with no planned load is e_zᵀ F, whatever the moment."""
     rng = np.random.default_rng(5)
     kinematics = MeasuredKinematics(tulip)
-    model = tulip.pinocchio_floating_base
-    data = model.createData()
     block = np.zeros(CONTACT_ESTIMATE.size)
     block[BLEND] = 1.0
     for _ in range(5):
-        q_rad = tulip.q_standing_rad + rng.uniform(-0.2, 0.2, tulip.nq)
-        kinematics.update(q_rad, np.zeros(tulip.nq))
-        q = pin.neutral(model)
-        for i, name in enumerate(tulip.joint_names):
-            q[model.joints[model.getJointId(name)].idx_q] = q_rad[i]
-        pin.framesForwardKinematics(model, data, q)
-        zero = np.zeros(model.nv)
-        without = pin.rnea(model, data, q, zero, zero)
+        q = random_floating_posture(tulip, kinematics, rng)
         for j, side in enumerate(SIDES):
             force_N, moment_Nm = rng.uniform(-200.0, 200.0, 3), rng.uniform(-20.0, 20.0, 3)
             vertical = rng.normal(size=3)
             vertical /= np.linalg.norm(vertical)
-            frame = model.frames[model.getFrameId(tulip.sole_frame(side))]
-            sole = data.oMf[model.getFrameId(tulip.sole_frame(side))].translation
-            wrench_world = pin.Force(force_N, moment_Nm + np.cross(sole, force_N))
-            external = [pin.Force.Zero() for _ in range(model.njoints)]
-            external[frame.parentJoint] = data.oMi[frame.parentJoint].actInv(wrench_world)
-            with_wrench = pin.rnea(model, data, q, zero, zero, external)
-            columns = [model.joints[model.getJointId(n)].idx_v for n in tulip.leg_joints(side)]
-            extra = (with_wrench - without)[columns]
+            extra = leg_torque_of_sole_wrench_Nm(tulip, q, side, force_N, moment_Nm)
             per_torque = np.r_[vertical, 0.0, 0.0, 0.0]
             solve6(kinematics.legs[j].jacobian_sole_in_base.ravel().copy(), per_torque, np.zeros(42))
             got = update_load_estimate(block, j, per_torque, extra, 0.0)
