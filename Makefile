@@ -37,9 +37,10 @@ typecheck: setup
 
 # Two workers: the suite is CPU-bound, and CI has 2 cores (pytest alone runs it serially). Tests marked
 # xdist_group("ray") run on one worker, one at a time; the tests of a module that share a module-scoped
-# fixture run on one worker too (tests/conftest.py), so that the fixture is built once.
+# fixture run on one worker too (tests/conftest.py), so that the fixture is built once. The 30 slowest
+# tests are printed, to keep the suite within its 15 minutes.
 unit: setup $(SYSTEM_STAMP)
-	$(BIN)/python -m pytest -q -n 2 --dist loadgroup
+	$(BIN)/python -m pytest -q -n 2 --dist loadgroup --durations=30
 
 # The shipped gaits must keep their margins and walk in MuJoCo as planned: check them all (--simulate),
 # then export every table, each robot's into its own folder (their gaits share names).

@@ -29,8 +29,8 @@ def retimed_walk(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def test_the_stabilized_retimed_walk_holds_a_floor_rolled_4_deg(
     kind: str, retimed_walk: Path, tulip: Robot
 ) -> None:
-    """With the load split as leg force in every double support it fell both ways (at 5.65 s rolled
-    left, 3.50 s rolled right); applied only after an early landing, it holds."""
+    """With the load split as leg force and before the sole tilt it fell both ways (at 5.65 s rolled
+    left, 3.50 s rolled right); with the sole tilt (`runtime.balance.sole_tilt`) it holds."""
     from gaitlab.robustness import outcome_of
     from runtime.sim.perturbations import KINDS
 
