@@ -20,7 +20,7 @@ TEMPLATE_NAMES = [
     "face_down_rock",
     "face_down_kneel",
 ]
-"""`gaitlab.getup_search.TEMPLATES` (listed here so that `--help` loads no numpy)."""
+"""`gaitlab.getup_templates.TEMPLATES` (listed here so that `--help` loads no numpy)."""
 
 
 def _count(text: str) -> int:
@@ -76,13 +76,13 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from gaitlab.getup_search import (
-        TEMPLATES,
         Evaluation,
         cross_entropy,
         evaluate,
         evaluate_fast,
         keyframe_yaml,
     )
+    from gaitlab.getup_templates import TEMPLATES
 
     template = TEMPLATES[args.motion]
     poses = args.poses

@@ -11,7 +11,8 @@ import time
 
 import numpy as np
 
-from gaitlab.getup_search import TEMPLATES, search_table
+from gaitlab.getup_search import search_table
+from gaitlab.getup_templates import TEMPLATES
 from runtime.getup import GetUp
 from runtime.player import Player
 from runtime.robot.model import load_robot

@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 from gaitlab.cli import main
-from gaitlab.getup_search import SPEED_SHARE, TEMPLATES, Evaluation, Template, cross_entropy, keyframe_yaml
+from gaitlab.getup_search import SPEED_SHARE, Evaluation, cross_entropy, keyframe_yaml
+from gaitlab.getup_templates import TEMPLATES, Template
 from gaitlab.motion.load import load_motion
 from gaitlab.motion.sample import sample_motion
 from runtime.robot.model import load_robot

@@ -10,7 +10,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from gaitlab.getup_search import TEMPLATES, search_table
+from gaitlab.getup_search import search_table
+from gaitlab.getup_templates import TEMPLATES
 from runtime.getup import GetUp, planned_torso_tilt_rad
 from runtime.player import Player
 from runtime.robot.model import load_robot
