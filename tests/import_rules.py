@@ -2,8 +2,9 @@
 
 - `import_violations`: every import statement of every module (top level or inside a function),
   read with `ast`, against the rules of `RULES`;
-- `fresh_import_failures`: each module imported alone in a fresh interpreter, the packages a rule
-  forbids it blocked by an import hook, and what it loaded listed afterwards.
+- `fresh_import_failures`: each module imported alone in a fresh process (forked from a server that
+  has loaded only third-party packages), the packages a rule forbids it blocked by an import hook,
+  and what it loaded listed afterwards.
 """
 
 from __future__ import annotations
@@ -91,18 +92,77 @@ def import_violations(root: Path) -> list[str]:
     return found
 
 
-_DRIVER = """
-import importlib.abc, json, sys
-blocked = set(json.loads(sys.argv[2]))
+WARM = ("numpy", "numba", "scipy", "pinocchio", "casadi", "pydantic", "yaml", "jsonschema")
+"""Third-party packages an import server loads once, before it forks a child per module, where no
+rule blocks them for the modules it serves: a fresh interpreter for each module would spend most of
+its time loading these (numba alone takes 1.7 s). toppra is not among them: it loads matplotlib. None of our own packages is ever preloaded, so a
+cycle or a missing name among them still fails the child's import."""
+
+_SERVER = """
+import importlib, importlib.abc, json, os, sys
+blocked = set(json.loads(sys.argv[1]))
+for name in json.loads(sys.argv[2]):
+    try:
+        importlib.import_module(name)
+    except ImportError:
+        pass
+leaked = {m.split(".")[0] for m in sys.modules} & blocked
+if leaked:
+    sys.exit(f"a preloaded package loads {sorted(leaked)}, which these modules may not load")
 class Block(importlib.abc.MetaPathFinder):
     def find_spec(self, name, path=None, target=None):
         if name.split(".")[0] in blocked:
             raise ImportError(f"{name} is blocked for this module (a dependency rule)")
         return None
-sys.meta_path.insert(0, Block())
-importlib.import_module(sys.argv[1])
-print(json.dumps(sorted({m.split(".")[0] for m in sys.modules})))
+for line in sys.stdin:
+    read, write = os.pipe()
+    child = os.fork()
+    if child == 0:
+        os.close(read)
+        os.dup2(os.open(os.devnull, os.O_WRONLY), 1)  # what the module prints is not an answer
+        sys.meta_path.insert(0, Block())
+        try:
+            importlib.import_module(line.strip())
+            answer = {"loaded": sorted({m.split(".")[0] for m in sys.modules})}
+        except BaseException as error:
+            answer = {"error": f"{type(error).__name__}: {error}"}
+        os.write(write, json.dumps(answer).encode())
+        os._exit(0)
+    os.close(write)
+    with os.fdopen(read) as pipe:
+        answer = pipe.read()
+    os.waitpid(child, 0)
+    print(answer or json.dumps({"error": "the import crashed its process"}), flush=True)
 """
+
+
+class _ImportServer:
+    """A process that imports one module at a time, each in a child forked from it (`_SERVER`), with
+    `blocked` packages blocked and the allowed `WARM` ones preloaded."""
+
+    def __init__(self, root: Path, blocked: tuple[str, ...]):
+        warm = [name for name in WARM if name not in blocked]
+        self.process = subprocess.Popen(
+            [sys.executable, "-c", _SERVER, json.dumps(blocked), json.dumps(warm)],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            text=True,
+            cwd=root,
+            env={**os.environ, "PYTHONPATH": str(root), "OPENBLAS_NUM_THREADS": "1"},
+        )
+
+    def load(self, module: str) -> dict[str, object]:
+        """The packages the module's import loaded ("loaded"), or why it failed ("error")."""
+        assert self.process.stdin is not None and self.process.stdout is not None
+        self.process.stdin.write(module + "\n")
+        self.process.stdin.flush()
+        line = self.process.stdout.readline()
+        return json.loads(line) if line else {"error": f"import server exited {self.process.wait()}"}
+
+    def close(self) -> None:
+        assert self.process.stdin is not None
+        self.process.stdin.close()
+        self.process.wait(timeout=60)
 
 
 def _blocked_for(module: str) -> tuple[str, ...]:
@@ -117,26 +177,33 @@ def _blocked_for(module: str) -> tuple[str, ...]:
 
 
 def fresh_import_failures(root: Path, packages: tuple[str, ...], jobs: int = 2) -> list[str]:
-    """Import each module of `packages` alone in a fresh interpreter with `root` first on the path,
-    the packages a rule forbids it blocked; a message for each that fails or loads one anyway."""
+    """Import each module of `packages` alone in a fresh process with `root` first on the path (a
+    child of an import server, `_ImportServer`), the packages a rule forbids it blocked; a message for
+    each that fails or loads one anyway."""
+    by_blocked: dict[tuple[str, ...], list[str]] = {}
+    for module, _ in modules(root, packages):
+        by_blocked.setdefault(_blocked_for(module), []).append(module)
+    work = [(blocked, names[i::jobs]) for blocked, names in by_blocked.items() for i in range(jobs)]
 
-    def check(item: tuple[str, Path]) -> str | None:
-        module, _ = item
-        blocked = _blocked_for(module)
-        done = subprocess.run(
-            [sys.executable, "-c", _DRIVER, module, json.dumps(blocked)],
-            capture_output=True,
-            text=True,
-            cwd=root,
-            env={**os.environ, "PYTHONPATH": str(root)},
-            timeout=120,
-        )
-        if done.returncode != 0:
-            last = done.stderr.strip().splitlines()[-1] if done.stderr.strip() else f"exit {done.returncode}"
-            return f"{module}: does not import alone: {last}"
-        loaded = set(json.loads(done.stdout.strip().splitlines()[-1]))
-        wrong = sorted(loaded & set(blocked))
-        return f"{module}: loads {', '.join(wrong)}" if wrong else None
+    def check(item: tuple[tuple[str, ...], list[str]]) -> list[str]:
+        blocked, names = item
+        if not names:
+            return []
+        server, messages = _ImportServer(root, blocked), []
+        try:
+            for module in names:
+                answer = server.load(module)
+                if "error" in answer:
+                    messages.append(f"{module}: does not import alone: {answer['error']}")
+                    continue
+                loaded = answer["loaded"]
+                assert isinstance(loaded, list)
+                wrong = sorted(set(loaded) & set(blocked))
+                if wrong:
+                    messages.append(f"{module}: loads {', '.join(wrong)}")
+        finally:
+            server.close()
+        return messages
 
     with ThreadPoolExecutor(max_workers=jobs) as pool:
-        return [message for message in pool.map(check, list(modules(root, packages))) if message]
+        return sorted(message for messages in pool.map(check, work) for message in messages)
