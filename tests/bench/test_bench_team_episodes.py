@@ -2,7 +2,8 @@
 (`gaitlab episodes --count 10 --jobs 2` and `--robots 2`; robot 0 of the team starts where the lone
 robot starts, with the same ball; its team-mate at a seeded random place).
 
-Asserted (issue 17's bar): the team scores at least as often as the one robot and faster (median time
+Asserted: the one robot scores from every start, with a median time to goal of at most 120 s and no
+fall (issue 15's bar; the suite plays four of these starts); and (issue 17's bar) the team scores at least as often as the one robot and faster (median time
 to goal), with no own goal, and no robot of the team falls (a fall would be reported with its cause,
 the contact between the robots or the push before it, `TeamSummary.falls`). Reported: goals and times both ways, kicks per
 robot, role changes, contacts between the robots, the wall time. About 12 minutes on 2 cores. Run with
@@ -56,6 +57,10 @@ def test_two_robots_score_as_often_as_one_and_faster(soccer_tables: Path, tmp_pa
         f"two robots: {contacts} contacts between the robots, falls (episode, time, robot, cause, got up): "
         f"{falls}"
     )
+    # issue 15's bar for the one robot (the suite plays four of these starts): every start scores,
+    # median time to goal at most 120 s, no fall
+    assert len(goals["one robot"]) == EPISODES and np.median(goals["one robot"]) <= 120.0
+    assert not any(e["outcome"] == "fell" for e in alone)
     assert not any(e["outcome"] == "own_goal" for e in (*alone, *team))
     assert len(goals["two robots"]) >= len(goals["one robot"])
     assert np.median(goals["two robots"]) <= np.median(goals["one robot"])

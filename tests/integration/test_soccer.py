@@ -28,7 +28,10 @@ from runtime.soccer.field import RobotPose, load_field
 from tests.rendering import run_gaitlab
 
 RERUN = Path(sys.executable).parent / "rerun"
-EPISODES = 10
+EPISODES = 2
+"""Seeded starts played here (starts 0 and 1, 144 and 89 s of play); issue 15's bar over ten starts,
+all scoring with a median time to goal of at most 120 s, runs in `make bench`
+(tests/bench/test_bench_team_episodes.py): one of those starts takes 731 s of play."""
 TIME_LIMIT_S = 900.0
 
 
@@ -60,10 +63,9 @@ def test_attacker_scores_from_random_starts_without_falling(attacker_run: dict[s
     episodes = attacker_run["episodes"]
     assert len(episodes) == EPISODES
     goals = [e for e in episodes if e["outcome"] == "goal"]
-    # issue 15's bars with the dynamic gaits: every episode scores (as with the static gaits), and
-    # the median time to a goal is at most 120 s (271–675 s with the retimed static gaits)
+    # every start scores with the dynamic gaits (the median time to goal is a figure of the ten
+    # starts in make bench)
     assert len(goals) == EPISODES, [(e["index"], e["outcome"], round(e["time_s"])) for e in episodes]
-    assert np.median([e["time_s"] for e in goals]) <= 120.0, [round(e["time_s"]) for e in goals]
     assert not any(e["outcome"] in ("fell", "own_goal") for e in episodes)
     assert attacker_run["done"].returncode == 0
     assert f"scored {len(goals)} of {EPISODES} within {TIME_LIMIT_S:.0f} s" in attacker_run["done"].stdout
@@ -143,7 +145,8 @@ def test_defender_gets_between_ball_and_own_goal_kinematic(exported_tables: Path
 
 def test_defender_in_mujoco(soccer_tables: Path, tmp_path: Path) -> None:
     """From near the opponent's goal (seed 4: 8 m from its post), the defender walks back and ends within
-    0.4 m of the line from its own goal to the ball within 600 s, without falling."""
+    0.4 m of the line from its own goal to the ball within 200 s, without falling (it is there and
+    standing at 150 s)."""
     figures = tmp_path / "defender.json"
     done = run_gaitlab(
         "episodes",
@@ -156,7 +159,7 @@ def test_defender_in_mujoco(soccer_tables: Path, tmp_path: Path) -> None:
         "--seed",
         "4",
         "--time-limit",
-        "600",
+        "200",
         "--json",
         str(figures),
     )
