@@ -467,6 +467,8 @@ def step(g: np.ndarray, s: np.ndarray, p: np.ndarray) -> None:
     landing_y = -sn * dx + c * dy
     if side * (landing_y + target_y) < g[MIN_STEP_WIDTH]:
         target_y = side * g[MIN_STEP_WIDTH] - landing_y
+    if side * target_y < 0.0:
+        target_y = 0.0
     # going down early helps only with the change of landing the step can make (not toward the
     # stance side beyond the minimum width: a foot put down there carries nothing)
     recovery = g[STEP_RECOVERY]

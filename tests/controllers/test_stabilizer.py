@@ -1,4 +1,4 @@
-"""The stabilizer's touchdown handling against closed forms: a foot that lands early is held at the
+"""The stabilizer's touchdown handling and stepping against closed forms: a foot that lands early is held at the
 height it was commanded to when it met the ground, and a foot planned down does not keep reaching while the force sensors
 miss part of the weight."""
 
@@ -142,3 +142,37 @@ def test_the_swinging_foot_goes_down_early_only_for_a_landing_change_it_can_make
             row,
         )
         assert stabilizer.lowering[1] is lowers, error_m
+
+
+def test_a_landing_moves_toward_the_swing_side_only() -> None:
+    """A sideways DCM error of 0.1 m predicts a landing change beyond the largest (closed form
+    e_T = Δp_sat + (e − Δp_sat) e^{ωT}, clipped at `max_step_m`): toward the swing side the landing
+    moves out at the step rate, 1 mm a period while it is still 50 ms of the rate's pace away
+    (`ARRIVE_BEFORE_S` before the planned touchdown 0.1 s ahead); toward the stance side it does not
+    move at all, though the minimum width would leave it 0.03 m: swinging the leg toward the fall
+    pushes the body, by reaction through the stance foot, the other way (docs/balance.md)."""
+    width_m = GAINS.min_step_width_m + 0.03
+    weight = MASS_KG * GRAVITY_M_S2
+    omega = np.sqrt(GRAVITY_M_S2 / 0.6)
+    half_m = GAINS.sole_half_size_m[1] - GAINS.cop_margin_m
+    periods = 50
+    for error_m, expected_m in ((-0.1, -periods * GAINS.step_rate_m_s * PERIOD_S), (0.1, 0.0)):
+        held_m = np.clip(GAINS.zmp_gain * error_m, -half_m, half_m) / GAINS.zmp_gain
+        predicted_m = held_m + (error_m - held_m) * np.exp(omega * 0.1)
+        excess_m = predicted_m - np.clip(predicted_m, -GAINS.step_allowance_m[1], GAINS.step_allowance_m[1])
+        assert abs(excess_m) > GAINS.max_step_m[1]  # the step the error asks for is the largest
+        stabilizer = Stabilizer(GAINS, PERIOD_S)
+        row = _swing_row(width_m)
+        com = row.com_in_sole_m.copy()
+        com[:, 1] += error_m
+        for _ in range(periods):
+            stabilizer.update(
+                com,
+                np.zeros((2, 2)),
+                np.zeros(2),
+                np.array([0.0, -width_m]),
+                np.array([weight, 0.0]),
+                (True, False),
+                row,
+            )
+        assert abs(stabilizer.offset_m[1, 1] - expected_m) < 1e-12, error_m
