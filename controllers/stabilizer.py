@@ -21,8 +21,9 @@ whose joints are compliant (low PD gains plus the inverse-dynamics feed-forward)
 - Stepping: in single support, the DCM error predicted at the planned touchdown with the stance CoP
   saturated, e_T = Δp_sat + (e − Δp_sat) exp(ω T), beyond what the next double support absorbs moves
   the swing foot's landing by the excess (rate- and range-limited, never closer to the stance foot
-  than a minimum width), and beyond a second bound the foot goes down early (judged on the change
-  the step can make after the minimum width: toward the stance side there is little to make).
+  than a minimum width and never toward the stance side: the swing leg moved toward a fall over the
+  stance foot pushes the body outward by reaction), and beyond a second bound the foot goes down
+  early (judged on the change the step can make).
 
 Foot offsets: each foot j has a horizontal offset o_j from its planned position (the plan's world
 axes) and a vertical one z_j; the pelvis follows the planned load, o_c = (1 − s) o_L + s o_R, so a
@@ -460,7 +461,8 @@ def step(g: np.ndarray, s: np.ndarray, p: np.ndarray) -> None:
     shift_x, shift_y = c * ox + sn * oy, -sn * ox + c * oy
     target_x = _step_target(g, fx, p[PLAN_COP + 2 * stance], 0, grow, shift_x)
     target_y = _step_target(g, fy, p[PLAN_COP + 2 * stance + 1], 1, grow, shift_y)
-    # never closer to the stance sole than the minimum width (sideways, in its heading frame)
+    # never closer to the stance sole than the minimum width (sideways, in its heading frame), and
+    # never toward it: swinging the leg toward a fall over the stance foot pushes the body outward
     side = 1.0 if swing == 0 else -1.0
     dx = p[PLAN_LANDING + 3 * swing] - p[PLAN_SOLE_POSITION + 3 * stance]
     dy = p[PLAN_LANDING + 3 * swing + 1] - p[PLAN_SOLE_POSITION + 3 * stance + 1]
@@ -469,8 +471,8 @@ def step(g: np.ndarray, s: np.ndarray, p: np.ndarray) -> None:
         target_y = side * g[MIN_STEP_WIDTH] - landing_y
     if side * target_y < 0.0:
         target_y = 0.0
-    # going down early helps only with the change of landing the step can make (not toward the
-    # stance side beyond the minimum width: a foot put down there carries nothing)
+    # going down early helps only with the change of landing the step can make (none toward the
+    # stance side: a foot put down there carries nothing)
     recovery = g[STEP_RECOVERY]
     early = math.hypot(target_x + recovery * shift_x, target_y + recovery * shift_y)
     goal_x = ox + c * target_x - sn * target_y
