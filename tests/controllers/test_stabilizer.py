@@ -120,27 +120,32 @@ def _swing_row(landing_width_m: float) -> PlanRow:
     )
 
 
+def _swing_update(stabilizer: Stabilizer, row: PlanRow, com_in_sole_m: np.ndarray, width_m: float) -> None:
+    """One period of `_swing_row(width_m)` with the CoM measured at `com_in_sole_m`, at rest, the
+    weight on the left foot."""
+    stabilizer.update(
+        com_in_sole_m,
+        np.zeros((2, 2)),
+        np.zeros(2),
+        np.array([0.0, -width_m]),
+        np.array([MASS_KG * GRAVITY_M_S2, 0.0]),
+        (True, False),
+        row,
+    )
+
+
 def test_the_swinging_foot_goes_down_early_only_for_a_landing_change_it_can_make() -> None:
     """A sideways DCM error of 0.1 m predicts (closed form e_T = Δp_sat + (e − Δp_sat) e^{ωT}) a landing
     change of 0.1 m (the largest): toward the swing side the foot can make it and goes down at once;
-    toward the stance side the minimum width leaves it 0.03 m, below `early_landing_m`, and the foot
-    is not put down early where it would carry nothing."""
+    toward the stance side a landing does not move (below), and the foot is not put down early where
+    it would carry nothing."""
     width_m = GAINS.min_step_width_m + 0.03
-    weight = MASS_KG * GRAVITY_M_S2
     for error_m, lowers in ((-0.1, True), (0.1, False)):
         stabilizer = Stabilizer(GAINS, PERIOD_S)
         row = _swing_row(width_m)
         com = row.com_in_sole_m.copy()
         com[:, 1] += error_m
-        stabilizer.update(
-            com,
-            np.zeros((2, 2)),
-            np.zeros(2),
-            np.array([0.0, -width_m]),
-            np.array([weight, 0.0]),
-            (True, False),
-            row,
-        )
+        _swing_update(stabilizer, row, com, width_m)
         assert stabilizer.lowering[1] is lowers, error_m
 
 
@@ -152,7 +157,6 @@ def test_a_landing_moves_toward_the_swing_side_only() -> None:
     move at all, though the minimum width would leave it 0.03 m: swinging the leg toward the fall
     pushes the body, by reaction through the stance foot, the other way (docs/balance.md)."""
     width_m = GAINS.min_step_width_m + 0.03
-    weight = MASS_KG * GRAVITY_M_S2
     omega = np.sqrt(GRAVITY_M_S2 / 0.6)
     half_m = GAINS.sole_half_size_m[1] - GAINS.cop_margin_m
     periods = 50
@@ -166,13 +170,5 @@ def test_a_landing_moves_toward_the_swing_side_only() -> None:
         com = row.com_in_sole_m.copy()
         com[:, 1] += error_m
         for _ in range(periods):
-            stabilizer.update(
-                com,
-                np.zeros((2, 2)),
-                np.zeros(2),
-                np.array([0.0, -width_m]),
-                np.array([weight, 0.0]),
-                (True, False),
-                row,
-            )
+            _swing_update(stabilizer, row, com, width_m)
         assert abs(stabilizer.offset_m[1, 1] - expected_m) < 1e-12, error_m
