@@ -20,6 +20,7 @@ from controllers.gravity import gravity_torque
 from controllers.guard import GUARD_NON_FINITE, guard_torque
 from controllers.pd import pd_torque
 from runtime.backend import Backend, CommandMode, JointCommand, RobotState
+from runtime.balance import buffers as balance_buffers
 from runtime.balance import loop as balance_loop
 from runtime.balance.loop import BalanceLoop
 from runtime.joint_control import GravitySource, feedforward_column, gravity_compensation, safety_guard
@@ -345,7 +346,7 @@ def command_balanced(
         qd_d,
         rows[FEEDFORWARD],
     )
-    kp, kd = joints[balance_loop.KP], joints[balance_loop.KD]
+    kp, kd = joints[balance_buffers.KP], joints[balance_buffers.KD]
     return _torque(rows, qd_d, q_rad, qd_rad_s, quat_wxyz, kp, kd) + BALANCE_FAULT * fault
 
 

@@ -13,11 +13,10 @@ While it runs, the leg joints play with compliant gains, kp = I ω², kd = 2 ζ 
 of the leg hanging from the torso (`compliant_gains`): low enough that the loop stays stable with
 several milliseconds of delay, which needs the inverse-dynamics feed-forward of the table.
 
-A period is one compiled call (`tick`) on the loop's preallocated buffers: `work` (a block per part:
-the stabilizer's gains, state and inputs, the attitude estimator, the contact detector, the stuck
-sensor counters, the measured and planned kinematics, the loop's own fields), `joints` (per-joint
-rows: gains, friction, corrections), the kinematic `tree` and the packed plan. Python runs only
-when a fault is found, to word its warning.
+A period is one compiled call (`tick`) on the loop's preallocated buffers (`runtime.balance.buffers`):
+`work` (a block per part), `joints` (per-joint rows: gains, friction, corrections), the kinematic
+`tree` and the packed plan; the corrections are `runtime.balance.corrections`. Python runs only when
+a fault is found, to word its warning.
 """
 
 from __future__ import annotations
@@ -28,22 +27,73 @@ import numpy as np
 import pinocchio as pin
 
 from controllers import stabilizer as law
-from controllers.compiled import Layout, compiled
+from controllers.compiled import compiled
 from controllers.load_transfer import (
-    CHANGE,
-    LOAD_TRANSFER,
     LoadTransfer,
-    leg_torque_of_sole_force_Nm,
     update_load_transfer,
 )
-from controllers.stabilizer import GAINS, MEASURED, ROW, STATE, StabilizerGains
+from controllers.stabilizer import ROW, StabilizerGains
 from controllers.torque_observer import SCALE as TORQUE_SCALE_SCALE
-from controllers.torque_observer import TORQUE_SCALE, TorqueScaleObserver, scale_command, update_torque_scale
+from controllers.torque_observer import TorqueScaleObserver, scale_command, update_torque_scale
 from runtime.backend import RobotState
 from runtime.balance import kinematics as kin
+from runtime.balance.buffers import (
+    ANKLE,
+    ATTITUDE_AT,
+    ATTITUDE_END,
+    COMPLIANT_KD,
+    COMPLIANT_KP,
+    CONTACT_ESTIMATE_AT,
+    CONTACT_ESTIMATE_END,
+    CONTACTS_AT,
+    CONTACTS_END,
+    DELTA_Q,
+    DELTA_TAU,
+    FADE,
+    FAULT_AT,
+    FAULT_FADE,
+    FAULTED,
+    FRICTION,
+    GAINS_AT,
+    GAINS_END,
+    JOINT_ROWS,
+    KD,
+    KINEMATICS_AT,
+    KINEMATICS_END,
+    KP,
+    LEG,
+    LEG_TORQUE,
+    LOAD_TRANSFER_AT,
+    LOAD_TRANSFER_END,
+    LOOP_AT,
+    LOOP_END,
+    MAX_FORCE,
+    MAX_RATE,
+    MEASURED_AT,
+    MEASURED_END,
+    PERIOD,
+    PLANNED_AT,
+    PLANNED_END,
+    SOLE_TILT_AT,
+    SOLE_TILT_END,
+    SOLVE,
+    STATE_AT,
+    STATE_END,
+    STIFF_KD,
+    STIFF_KP,
+    STUCK_AT,
+    STUCK_END,
+    SWING_HOLD,
+    SWING_TWIST,
+    TILT,
+    TORQUE_LIMIT,
+    TORQUE_SCALE_AT,
+    TORQUE_SCALE_END,
+    TWIST,
+    WORK,
+)
 from runtime.balance.contact_estimate import (
     BLEND,
-    CONTACT_ESTIMATE,
     MARGIN,
     TOUCHDOWN,
     USED,
@@ -51,9 +101,8 @@ from runtime.balance.contact_estimate import (
     stand_in_for_blind_sensors,
     update_load_estimate,
 )
+from runtime.balance.corrections import corrections, solve6
 from runtime.balance.estimation import (
-    ATTITUDE,
-    CONTACTS,
     AttitudeEstimator,
     ContactDetector,
     update_attitude,
@@ -61,87 +110,19 @@ from runtime.balance.estimation import (
 )
 from runtime.balance.estimation import pitch_rad as estimated_pitch_rad
 from runtime.balance.estimation import roll_rad as estimated_roll_rad
-from runtime.balance.kinematics import KINEMATICS, kinematic_tree, measure, planned_sole_poses
+from runtime.balance.kinematics import kinematic_tree, measure
 from runtime.balance.plan import BalancePlan
 from runtime.balance.sole_tilt import BLEND as SOLE_TILT_BLEND
 from runtime.balance.sole_tilt import DEADBAND as SOLE_TILT_DEADBAND
 from runtime.balance.sole_tilt import LIMIT as SOLE_TILT_LIMIT
-from runtime.balance.sole_tilt import SOLE_TILT, add_sole_tilt, reset_sole_tilt, update_sole_tilt
-from runtime.balance.stuck_sensors import STUCK, StuckSensors, check_stuck, stuck_message
+from runtime.balance.sole_tilt import reset_sole_tilt, update_sole_tilt
+from runtime.balance.stuck_sensors import StuckSensors, check_stuck, stuck_message
 from runtime.errors import ConfigurationError, InputError
 from runtime.joint_control import GravitySource
 from runtime.robot.model import Robot
 from runtime.robot.side import SIDES
 from runtime.robot.stabilizer_config import StabilizerConfig
 from runtime.table import JointTable
-
-SWING_RAMP = 0.2
-"""Share of a swing over which the stance-relative correction of the swinging foot comes in."""
-SWING_FADE_S = 0.3
-"""Time over which it fades out after touchdown [s]."""
-FRICTION_SPEED_RAD_S = 0.05
-"""Planned joint speed at which the Coulomb friction feed-forward reaches 76 % (tanh(1)) [rad/s]."""
-
-LOOP = Layout()
-"""The loop's own block."""
-TILT = LOOP.add(3, 3)
-"""Ry(pitch) Rx(roll) of the estimated attitude."""
-SWING_TWIST = LOOP.add(2, 6)
-"""Each foot's last correction keeping it where planned relative to the stance sole."""
-SWING_HOLD = LOOP.add(2)
-TWIST = LOOP.add(6)
-SOLVE = LOOP.add(6, 7)
-"""Scratch of the 6×6 solves."""
-SOLE_FORCE = LOOP.add(3)
-"""Scratch: the load transfer's extra ground force on a sole, in B [N]."""
-LEG_TORQUE = LOOP.add(6)
-"""Scratch: the leg torques of that force [N·m]."""
-FADE = LOOP.add()
-"""Share of the corrections (and of the compliant gains) applied, 1 → 0 after a fault."""
-FAULTED = LOOP.add()
-PERIOD = LOOP.add()
-FAULT_FADE = LOOP.add()
-MAX_FORCE = LOOP.add()
-MAX_RATE = LOOP.add()
-FAULT_AT = LOOP.add()
-"""The reading `sensor_fault` found out of range: 0–7 the corner forces, 8–10 the gyro, 11–13 the
-accelerometer, 14 on the joint angles."""
-LEG = LOOP.add(2, 6)
-"""Robot joint index of each leg joint, hip yaw to ankle roll."""
-ANKLE = LOOP.add(2, 2)
-"""Robot joint index of each ankle's pitch and roll joint."""
-
-WORK = Layout()
-"""The loop's buffer: one block per part."""
-GAINS_AT, GAINS_END = WORK.add(GAINS.size), WORK.size
-STATE_AT, STATE_END = WORK.add(STATE.size), WORK.size
-MEASURED_AT, MEASURED_END = WORK.add(MEASURED.size), WORK.size
-ATTITUDE_AT, ATTITUDE_END = WORK.add(ATTITUDE.size), WORK.size
-CONTACTS_AT, CONTACTS_END = WORK.add(CONTACTS.size), WORK.size
-STUCK_AT, STUCK_END = WORK.add(STUCK.size), WORK.size
-KINEMATICS_AT, KINEMATICS_END = WORK.add(KINEMATICS.size), WORK.size
-PLANNED_AT, PLANNED_END = WORK.add(KINEMATICS.size), WORK.size
-LOOP_AT, LOOP_END = WORK.add(LOOP.size), WORK.size
-LOAD_TRANSFER_AT, LOAD_TRANSFER_END = WORK.add(LOAD_TRANSFER.size), WORK.size
-TORQUE_SCALE_AT, TORQUE_SCALE_END = WORK.add(TORQUE_SCALE.size), WORK.size
-CONTACT_ESTIMATE_AT, CONTACT_ESTIMATE_END = WORK.add(CONTACT_ESTIMATE.size), WORK.size
-SOLE_TILT_AT, SOLE_TILT_END = WORK.add(SOLE_TILT.size), WORK.size
-
-JOINT_ROWS = Layout()
-"""Rows of the per-joint array (robot joint order)."""
-KP = JOINT_ROWS.add()
-KD = JOINT_ROWS.add()
-COMPLIANT_KP = JOINT_ROWS.add()
-COMPLIANT_KD = JOINT_ROWS.add()
-STIFF_KP = JOINT_ROWS.add()
-STIFF_KD = JOINT_ROWS.add()
-FRICTION = JOINT_ROWS.add()
-DELTA_Q = JOINT_ROWS.add()
-"""The last corrections of q_d [rad]."""
-DELTA_TAU = JOINT_ROWS.add()
-"""The last corrections of the feed-forward [N·m]."""
-TORQUE_LIMIT = JOINT_ROWS.add()
-"""Each joint's torque limit [N·m]."""
 
 RANGE_FAULT = 1
 """`tick`'s answer for a reading out of range; STUCK_FAULT + i for stuck sensor i (`check_stuck`)."""
@@ -532,133 +513,6 @@ def measure_inputs(
         on_edge = work[CONTACT_ESTIMATE_AT + USED + j] > 0.0  # its load between the corner sensors
         sole = kin.SOLE_POSE + 12 * j
         update_sole_tilt(work[SOLE_TILT_AT:SOLE_TILT_END], j, resting, on_edge, t, block[sole : sole + 12])
-
-
-@compiled
-def corrections(
-    work: np.ndarray,
-    joints: np.ndarray,
-    tree: np.ndarray,
-    plan: np.ndarray,
-    k: int,
-    q_d: np.ndarray,
-    qd_d: np.ndarray,
-) -> None:
-    """Each sole's offset through its leg's Jacobian into Δq; the ankle torques and the joint
-    friction along the planned motion into Δτ."""
-    loop = work[LOOP_AT:LOOP_END]
-    state = work[STATE_AT:STATE_END]
-    m = work[MEASURED_AT:MEASURED_END]
-    block = work[KINEMATICS_AT:KINEMATICS_END]
-    delta_q, delta_tau = joints[DELTA_Q], joints[DELTA_TAU]
-    for i in range(delta_tau.size):
-        delta_tau[i] = math.tanh(qd_d[i] / FRICTION_SPEED_RAD_S) * joints[FRICTION, i]
-    turn = m[law.SOLE_YAW_IN_LEVEL] - plan[k, law.PLAN_SOLE_YAW]
-    c, s = math.cos(turn), math.sin(turn)
-    swing_corrections(work, tree, plan, k, q_d)
-    t = loop[TILT : TILT + 9]
-    twist = loop[TWIST : TWIST + 6]
-    for j in range(2):
-        x = state[law.SOLE_OFFSET + 3 * j]
-        y = state[law.SOLE_OFFSET + 3 * j + 1]
-        z = state[law.SOLE_OFFSET + 3 * j + 2]
-        lx, ly = c * x - s * y, s * x + c * y
-        twist[0] = t[0] * lx + t[3] * ly + t[6] * z  # tiltᵀ · level
-        twist[1] = t[1] * lx + t[4] * ly + t[7] * z
-        twist[2] = t[2] * lx + t[5] * ly + t[8] * z
-        twist[3:] = 0.0
-        add_sole_tilt(work[SOLE_TILT_AT:SOLE_TILT_END], j, t, twist)
-        hold = loop[SWING_HOLD + j]
-        for r in range(6):
-            twist[r] += loop[SWING_TWIST + 6 * j + r] * hold
-        jacobian_flat = block[kin.JACOBIAN + 36 * j : kin.JACOBIAN + 36 * j + 36]
-        solve6(jacobian_flat, twist, loop[SOLVE : SOLVE + 42])
-        jacobian = jacobian_flat.reshape((6, 6))
-        for r in range(6):
-            delta_q[int(loop[LEG + 6 * j + r])] = twist[r]
-        change = work[LOAD_TRANSFER_AT + CHANGE + j]
-        force = loop[SOLE_FORCE : SOLE_FORCE + 3]
-        force[0], force[1], force[2] = t[6] * change, t[7] * change, t[8] * change  # level z in B
-        leg_torque = loop[LEG_TORQUE : LEG_TORQUE + 6]
-        leg_torque_of_sole_force_Nm(jacobian, force, leg_torque)
-        for r in range(6):
-            delta_tau[int(loop[LEG + 6 * j + r])] += leg_torque[r]
-        delta_tau[int(loop[ANKLE + 2 * j])] += state[law.ANKLE_TORQUE + 2 * j]
-        delta_tau[int(loop[ANKLE + 2 * j + 1])] += state[law.ANKLE_TORQUE + 2 * j + 1]
-
-
-@compiled
-def swing_corrections(work: np.ndarray, tree: np.ndarray, plan: np.ndarray, k: int, q_d: np.ndarray) -> None:
-    """A swinging foot's pose relative to the stance sole as planned, whatever the stance leg's
-    joints do (the stabilizer leans the body over the stance ankle): T_swing = T_stance,measured
-    T_stance,planned⁻¹ T_swing,planned in B, ramped in over the first part of the swing and held,
-    fading, after touchdown."""
-    loop = work[LOOP_AT:LOOP_END]
-    state = work[STATE_AT:STATE_END]
-    measured = work[KINEMATICS_AT:KINEMATICS_END]
-    planned = work[PLANNED_AT:PLANNED_END]
-    planned_poses = False
-    for j in range(2):
-        stance = 1 - j
-        swinging = plan[k, law.PLAN_CONTACT + j] <= 0.0 and plan[k, law.PLAN_CONTACT + stance] > 0.0
-        if swinging and state[law.LANDED + j] <= 0.0:
-            if not planned_poses:  # the planned posture's soles, only while a foot swings
-                planned_sole_poses(tree, planned, q_d)
-                planned_poses = True
-            ms, ps, sw = kin.SOLE_POSE + 12 * stance, kin.SOLE_POSE + 12 * stance, kin.SOLE_POSE + 12 * j
-            # turn = R_stance,measured R_stance,plannedᵀ
-            turn = loop[SOLVE : SOLVE + 9]
-            for r in range(3):
-                for col in range(3):
-                    turn[3 * r + col] = (
-                        measured[ms + 4 * r] * planned[ps + 4 * col]
-                        + measured[ms + 4 * r + 1] * planned[ps + 4 * col + 1]
-                        + measured[ms + 4 * r + 2] * planned[ps + 4 * col + 2]
-                    )
-            dx = planned[sw + 3] - planned[ps + 3]
-            dy = planned[sw + 7] - planned[ps + 7]
-            dz = planned[sw + 11] - planned[ps + 11]
-            at = SWING_TWIST + 6 * j
-            for r in range(3):
-                position = (
-                    measured[ms + 4 * r + 3] + turn[3 * r] * dx + turn[3 * r + 1] * dy + turn[3 * r + 2] * dz
-                )
-                loop[at + r] = position - planned[sw + 4 * r + 3]
-            loop[at + 3] = 0.5 * (turn[7] - turn[5])
-            loop[at + 4] = 0.5 * (turn[2] - turn[6])
-            loop[at + 5] = 0.5 * (turn[3] - turn[1])
-            loop[SWING_HOLD + j] = min(1.0, plan[k, law.PLAN_SWING_PROGRESS + j] / SWING_RAMP)
-        else:
-            loop[SWING_HOLD + j] = max(0.0, loop[SWING_HOLD + j] - loop[PERIOD] / SWING_FADE_S)
-
-
-@compiled
-def solve6(a_flat: np.ndarray, b: np.ndarray, scratch: np.ndarray) -> None:
-    """b ← A⁻¹ b for a (6, 6) A stored row-major in `a_flat` (Gaussian elimination with partial
-    pivoting on the (6, 7) `scratch`; A is left as it was)."""
-    for r in range(6):
-        for c in range(6):
-            scratch[7 * r + c] = a_flat[6 * r + c]
-        scratch[7 * r + 6] = b[r]
-    for col in range(6):
-        pivot = col
-        for r in range(col + 1, 6):
-            if abs(scratch[7 * r + col]) > abs(scratch[7 * pivot + col]):
-                pivot = r
-        if pivot != col:
-            for c in range(7):
-                scratch[7 * col + c], scratch[7 * pivot + c] = scratch[7 * pivot + c], scratch[7 * col + c]
-        if scratch[7 * col + col] == 0.0:
-            raise ZeroDivisionError("singular leg Jacobian")
-        for r in range(col + 1, 6):
-            factor = scratch[7 * r + col] / scratch[7 * col + col]
-            for c in range(col, 7):
-                scratch[7 * r + c] -= factor * scratch[7 * col + c]
-    for r in range(5, -1, -1):
-        value = scratch[7 * r + 6]
-        for c in range(r + 1, 6):
-            value -= scratch[7 * r + c] * b[c]
-        b[r] = value / scratch[7 * r + r]
 
 
 @compiled

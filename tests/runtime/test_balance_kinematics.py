@@ -8,8 +8,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from runtime.balance.corrections import solve6
 from runtime.balance.kinematics import MeasuredKinematics
-from runtime.balance.loop import solve6
 from runtime.robot.model import Robot
 from runtime.robot.side import SIDES
 

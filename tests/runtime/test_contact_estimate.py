@@ -14,8 +14,8 @@ from runtime.balance.contact_estimate import (
     stand_in_for_blind_sensors,
     update_load_estimate,
 )
+from runtime.balance.corrections import solve6
 from runtime.balance.kinematics import MeasuredKinematics
-from runtime.balance.loop import solve6
 from runtime.robot.model import Robot
 from runtime.robot.side import SIDES
 from tests.sole_wrench import leg_torque_of_sole_wrench_Nm, random_floating_posture
