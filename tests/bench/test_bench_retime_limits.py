@@ -1,20 +1,28 @@
-"""Benchmark (`make bench`, about 2 minutes): what limits `gaitlab retime` of the shipped walk_forward
-(docs/balance.md, "What limits the retimed walk").
+"""Benchmark (`make bench`, about 3 minutes): what limits `gaitlab retime` of the shipped walk_forward,
+and how much faster the same 1.1 m retimes with fewer, longer steps (docs/balance.md, "What limits
+the retimed walk").
 
-The paths are built once and every moving phase is retimed by toppra alone (no 1 kHz checks, no
-tightening: the shipped retime needs one attempt on this gait) at each ZMP-CoM excursion of
-`EXCURSIONS_M` and each joint acceleration limit of `ACCELERATIONS_RAD_S2`; the durations are
-summed per phase kind. Oracle: a double-support transfer starts and ends at rest (every phase does)
-and moves the CoM by D per axis; in the linear inverted pendulum the ZMP-CoM excursion bounds the
-CoM's acceleration, |c̈| ≤ ω² E with ω² = g / z, so no timing of that path is faster than the
-bang-bang one, T = 2 √(D / (ω² E)) on the slower axis. Asserted: the retimed transfers come within
+The shipped walk_forward (12 swings of 10 cm, 29.2 s retimed when the 1.5x was asked) is the
+baseline; `examples/walk_forward_long_steps.yaml` (7 swings of 18.3 cm) the candidate. Both are
+retimed in the same run by the shipped `retime_gait` (what `gaitlab retime` does: toppra, the 1 kHz
+checks, the tightening) at the default excursion; asserted: they cover the same distance and the
+candidate is at least `SPEED_UP` times faster.
+
+Then the paths are built once and every moving phase is retimed by toppra alone (no 1 kHz checks, no
+tightening) at each ZMP-CoM excursion of `EXCURSIONS_M` and each joint acceleration limit of
+`ACCELERATIONS_RAD_S2` (the candidate at the default excursion only); the durations are summed per
+phase kind. Oracle: a double-support transfer starts and ends at rest (every phase does) and moves
+the CoM by D per axis; in the linear inverted pendulum the ZMP-CoM excursion bounds the CoM's
+acceleration, |c̈| ≤ ω² E with ω² = g / z, so no timing of that path is faster than the bang-bang
+one, T = 2 √(D / (ω² E)) on the slower axis. Asserted, on both: the retimed transfers come within
 `TRANSFER_SLACK` of that closed form (toppra is not what limits them; the full dynamics differ from
-the pendulum by the legs' angular momentum and the CoM height), a grid twice as fine changes no
-phase's duration by more than `GRID_SLACK` (the gridding is not what limits it either), and at
-the default excursion even an unlimited joint acceleration leaves the walk slower than `BAR_S`
-(no rest-to-rest retiming of this path reaches 1.5x at 20 mm). Reported as well: the closed form
-summed over the CoM shifts (transfers, initial, final), the least any timing of these CoM shifts
-could take even if the steps did not stop the CoM and took no time of their own.
+the pendulum by the legs' angular momentum and the CoM height) and a grid twice as fine changes no
+phase's duration by more than `GRID_SLACK` (the gridding is not what limits it either); on the
+baseline, at the default excursion even an unlimited joint acceleration leaves it slower than 1 /
+`SPEED_UP` of its retimed duration (no rest-to-rest retiming of its path reaches 1.5x at 20 mm: the
+gait has to change). Reported as well: the closed form summed over the CoM shifts (transfers,
+initial, final), the least any timing of these CoM shifts could take even if the steps did not stop
+the CoM and took no time of their own.
 """
 
 from __future__ import annotations
@@ -27,24 +35,27 @@ import pytest
 import gaitlab.retime.path as retime_path
 from gaitlab.analysis import analyser_for
 from gaitlab.model.dynamics import dynamics_of
+from gaitlab.phases.gait import Gait
 from gaitlab.phases.load import load_gait
 from gaitlab.retime.constraints import ZMP_EXCURSION_M, KinematicLimits, zmp_margin_at_rest_m
+from gaitlab.retime.gait import retime_gait
 from gaitlab.retime.phase import PhaseSettings, retime_phase
+from runtime.playback import planned_displacement
 from tests.paths import REPOSITORY
 
 EXCURSIONS_M = (0.02, 0.025, 0.03, 0.04, math.inf)
 ACCELERATIONS_RAD_S2 = (20.0, 40.0, math.inf)
-TODAY_S = 29.2
-"""walk_forward retimed at 20 mm (the figure the 1.5x is asked against) [s]."""
-BAR_S = TODAY_S / 1.5
+SPEED_UP = 1.5
+"""The candidate retimed must be at least this many times faster than the baseline retimed."""
 TRANSFER_SLACK = 0.15
 GRID_SLACK = 0.01
 GRAVITY_M_S2 = 9.81
+BASELINE = REPOSITORY / "gaits" / "tulip" / "walk_forward.yaml"
+CANDIDATE = REPOSITORY / "examples" / "walk_forward_long_steps.yaml"
 
 
-def _durations(gait_name: str, grid_step_s: float, settings: list[tuple[float, float]]) -> dict:
+def _durations(gait: Gait, grid_step_s: float, settings: list[tuple[float, float]]) -> dict:
     """{(excursion, acceleration): [(phase kind, duration [s], closed-form bound [s] or nan)]}."""
-    gait = load_gait(REPOSITORY / "gaits" / "tulip" / f"{gait_name}.yaml")
     analyser = analyser_for(gait)
     dynamics, _ = dynamics_of(analyser)
     original = analyser.analyse(gait, 1000.0)
@@ -75,11 +86,19 @@ def _durations(gait_name: str, grid_step_s: float, settings: list[tuple[float, f
     return out
 
 
-def test_what_limits_the_retimed_walk() -> None:
-    settings = [(e, a) for e in EXCURSIONS_M for a in ACCELERATIONS_RAD_S2]
-    found = _durations("walk_forward", retime_path.PATH_STEP_S, settings)
-    print()
-    print("walk_forward, toppra per phase [s] (sum per kind; single supports are lift + land)")
+def _retimed(gait: Gait) -> tuple[float, float]:
+    """(duration [s], distance [m]) of `gait` as `gaitlab retime` times it at the default excursion."""
+    result = retime_gait(gait)
+    assert result.table is not None, result.message
+    dx, dy, _ = planned_displacement([result.table])
+    return result.retimed_duration_s, math.hypot(dx, dy)
+
+
+def _analyse(label: str, gait: Gait, baseline_s: float, settings: list[tuple[float, float]]) -> dict:
+    """Print and check what limits `gait`'s retiming at `settings` [(excursion, acceleration)], which
+    include the default; the durations per setting."""
+    found = _durations(gait, retime_path.PATH_STEP_S, settings)
+    print(f"{label}, toppra per phase [s] (sum per kind; single supports are lift + land)")
     for (excursion, acceleration), rows in found.items():
         kinds: dict[str, list[float]] = {}
         for kind, duration, _ in rows:
@@ -87,24 +106,40 @@ def test_what_limits_the_retimed_walk() -> None:
         total = sum(d for _, d, _ in rows)
         print(
             f"  excursion {1000 * excursion:g} mm, acceleration {acceleration:g} rad/s^2: {total:.3f} s "
-            f"({TODAY_S / total:.2f}x of {TODAY_S} s); "
+            f"({baseline_s / total:.2f}x of the baseline's {baseline_s:.3f} s); "
             + ", ".join(f"{k} {sum(v):.2f} s ({len(v)})" for k, v in kinds.items())
         )
     default = found[ZMP_EXCURSION_M, 20.0]
     transfers = [(d, b) for kind, d, b in default if kind == "double_support"]
     shifts = [(d, b) for kind, d, b in default if kind in ("double_support", "initial", "final")]
-    floor_s = sum(b for _, b in shifts)
     print(
         f"  at {1000 * ZMP_EXCURSION_M:g} mm: {len(transfers)} transfers retimed to "
         f"{min(d for d, _ in transfers):.3f}-{max(d for d, _ in transfers):.3f} s against the pendulum's "
         f"rest-to-rest bound {min(b for _, b in transfers):.3f}-{max(b for _, b in transfers):.3f} s; "
         f"transfers + initial + final shifts take {sum(d for d, _ in shifts):.2f} s of "
-        f"{sum(d for _, d, _ in default):.2f}, their bound alone {floor_s:.2f} s (1.5x is {BAR_S:.2f} s)"
+        f"{sum(d for _, d, _ in default):.2f}, their bound alone {sum(b for _, b in shifts):.2f} s"
     )
-    finer = _durations("walk_forward", retime_path.PATH_STEP_S / 2, [(ZMP_EXCURSION_M, 20.0)])
+    finer = _durations(gait, retime_path.PATH_STEP_S / 2, [(ZMP_EXCURSION_M, 20.0)])
     change = max(abs(a[1] - b[1]) / a[1] for a, b in zip(default, finer[ZMP_EXCURSION_M, 20.0], strict=True))
     print(f"  a grid twice as fine changes a phase's duration by at most {100 * change:.2f} %")
     assert all(b <= d <= (1 + TRANSFER_SLACK) * b for d, b in transfers), transfers
     assert change <= GRID_SLACK
-    unlimited = sum(d for _, d, _ in found[ZMP_EXCURSION_M, math.inf])
-    assert unlimited > BAR_S, unlimited
+    return found
+
+
+def test_what_limits_the_retimed_walk() -> None:
+    baseline, candidate = load_gait(BASELINE), load_gait(CANDIDATE)
+    (baseline_s, baseline_m), (candidate_s, candidate_m) = _retimed(baseline), _retimed(candidate)
+    print()
+    print(
+        f"gaitlab retime at {1000 * ZMP_EXCURSION_M:g} mm: shipped walk_forward {baseline_s:.3f} s for "
+        f"{baseline_m:.3f} m, {CANDIDATE.name} {candidate_s:.3f} s for {candidate_m:.3f} m: "
+        f"{baseline_s / candidate_s:.3f}x faster (bar {SPEED_UP}x)"
+    )
+    every = [(e, a) for e in EXCURSIONS_M for a in ACCELERATIONS_RAD_S2]
+    old = _analyse("walk_forward", baseline, baseline_s, every)
+    _analyse(CANDIDATE.stem, candidate, baseline_s, [(ZMP_EXCURSION_M, a) for a in ACCELERATIONS_RAD_S2])
+    unlimited = sum(d for _, d, _ in old[ZMP_EXCURSION_M, math.inf])
+    assert unlimited > baseline_s / SPEED_UP, unlimited
+    assert candidate_m == pytest.approx(baseline_m, abs=1e-3)
+    assert candidate_s * SPEED_UP <= baseline_s
