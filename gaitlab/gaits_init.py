@@ -138,6 +138,11 @@ def _deep_copy(value: Any) -> Any:
     return value
 
 
+REFERENCE_WALK = "walk_backward.yaml"
+"""The reference's gait whose CoM height sets the ratio every scaled `com_height_m` keeps: its static
+walks' common 0.62 m (walk_forward's long steps walk lower, at 0.60 m, for the knee's reach)."""
+
+
 WIDENING_M = (0.0, 0.02, 0.04)
 """Extra distance between the feet tried for a walk that fails as scaled [m]."""
 SUBDIVISIONS = (1, 2, 3)
@@ -238,7 +243,7 @@ def gaits_init(
     existing = [t for t in targets if t.exists()]
     if existing and not force:
         raise UsageError(f"{existing[0]} exists; pass --force to overwrite")
-    walk = load_yaml(folder / "walk_forward.yaml").data["walk"]
+    walk = load_yaml(folder / REFERENCE_WALK).data["walk"]
     scale = scale_between(robot, reference, float(walk["com_height_m"]))
     reference_name = robot_reference(robot, out_dir)
     width = standing_width_m(robot)

@@ -4,7 +4,8 @@ Walk footstep plan, on the ground plane: the centre between the feet starts at C
 posture) and advances by Δ = (L cos d, L sin d, θ) per swing in its own frame. Swing j = 1..N puts
 its foot beside C_min(j, N−1), at half the step width: the first swing leaves the feet side by side,
 the last closes them, so the net displacement is (N − 1)·Δ. Each swing is two single-support
-phases (lift to the apex, then land); a double-support phase moves the CoM over the new stance foot.
+phases (lift to the apex, `apex_fraction` of the way from lift-off to landing and `lift_height_m`
+up, then land); a double-support phase moves the CoM over the new stance foot.
 """
 
 from __future__ import annotations
@@ -103,7 +104,8 @@ def compose_walk(variables: WalkVariables, standing_right: Posture, standing_wid
         target = centres[min(j, variables.steps - 1)] @ planar(0.0, swing.sign * width / 2, 0.0)
         start_position, start_rpy = _relative(feet[stance], feet[swing])
         end_position, end_rpy = _relative(feet[stance], target)
-        apex_rpy = (start_rpy + end_rpy) / 2
+        share = variables.apex_fraction  # (1 - share) a + share b: at 0.5 exactly (a + b) / 2
+        apex_rpy = (1 - share) * start_rpy + share * end_rpy
         drafts.append(
             Draft(
                 f"step {j} lift",
@@ -112,7 +114,9 @@ def compose_walk(variables: WalkVariables, standing_right: Posture, standing_wid
                 durations.single_support / 2,
                 origin,
                 torso_rpy_rad=_torso(variables.torso_pitch_deg, apex_rpy[2] / 2),
-                swing_in_stance_m=(start_position + end_position) / 2 + [0.0, 0.0, variables.lift_height_m],
+                swing_in_stance_m=(1 - share) * start_position
+                + share * end_position
+                + [0.0, 0.0, variables.lift_height_m],
                 swing_rpy_rad=apex_rpy,
             )
         )

@@ -139,6 +139,11 @@ class WalkVariables(CentreOfMass):
     lift_height_m: Annotated[Real, Field(gt=0, le=0.3)] = Field(
         default=0.04, description="Swing foot apex height [m]."
     )
+    apex_fraction: Annotated[Real, Field(gt=0, lt=1)] = Field(
+        default=0.5,
+        description="Share of the swing's travel (from lift-off to landing) done at the apex, where "
+        "`step j lift` ends; above 0.5 the foot is nearer its landing when it comes down.",
+    )
     first_swing: Side | None = Field(
         default=None, description="Foot that swings first (default: toward the travel or turn, else left)."
     )

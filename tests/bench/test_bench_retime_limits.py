@@ -1,18 +1,18 @@
-"""Benchmark (`make bench`, about 3 minutes): what limits `gaitlab retime` of the shipped walk_forward,
-and how much faster the same 1.1 m retimes with fewer, longer steps (docs/balance.md, "What limits
-the retimed walk").
+"""Benchmark (`make bench`, 30 s to 2 minutes with the load): how much faster the shipped walk_forward
+retimes than the design it replaced, and what limits the retiming of both (docs/balance.md, "What
+limits the retimed walk").
 
-The shipped walk_forward (12 swings of 10 cm, 29.2 s retimed when the 1.5x was asked) is the
-baseline; `examples/walk_forward_long_steps.yaml` (7 swings of 18.3 cm) the candidate. Both are
-retimed in the same run by the shipped `retime_gait` (what `gaitlab retime` does: toppra, the 1 kHz
-checks, the tightening) at the default excursion; asserted: they cover the same distance and the
-candidate is at least `SPEED_UP` times faster.
+The baseline is walk_forward as it was, 12 swings of 10 cm (`BASELINE`, 29.2 s retimed when the 1.5x
+was asked); the shipped one takes 7 swings of 18.3 cm. Both are retimed in the same run by the
+shipped `retime_gait` (what `gaitlab retime` does: toppra, the 1 kHz checks, the tightening) at the
+default excursion; asserted: they cover the same distance and the shipped walk is at least
+`SPEED_UP` times faster.
 
 Then the paths are built once and every moving phase is retimed by toppra alone (no 1 kHz checks, no
 tightening) at each ZMP-CoM excursion of `EXCURSIONS_M` and each joint acceleration limit of
-`ACCELERATIONS_RAD_S2` (the candidate at the default excursion only); the durations are summed per
-phase kind. Oracle: a double-support transfer starts and ends at rest (every phase does) and moves
-the CoM by D per axis; in the linear inverted pendulum the ZMP-CoM excursion bounds the CoM's
+`ACCELERATIONS_RAD_S2` (the shipped walk at the default excursion only); the durations are summed
+per phase kind. Oracle: a double-support transfer starts and ends at rest (every phase does) and
+moves the CoM by D per axis; in the linear inverted pendulum the ZMP-CoM excursion bounds the CoM's
 acceleration, |c̈| ≤ ω² E with ω² = g / z, so no timing of that path is faster than the bang-bang
 one, T = 2 √(D / (ω² E)) on the slower axis. Asserted, on both: the retimed transfers come within
 `TRANSFER_SLACK` of that closed form (toppra is not what limits them; the full dynamics differ from
@@ -20,7 +20,7 @@ the pendulum by the legs' angular momentum and the CoM height) and a grid twice 
 phase's duration by more than `GRID_SLACK` (the gridding is not what limits it either); on the
 baseline, at the default excursion even an unlimited joint acceleration leaves it slower than 1 /
 `SPEED_UP` of its retimed duration (no rest-to-rest retiming of its path reaches 1.5x at 20 mm: the
-gait has to change). Reported as well: the closed form summed over the CoM shifts (transfers,
+gait had to change). Reported as well: the closed form summed over the CoM shifts (transfers,
 initial, final), the least any timing of these CoM shifts could take even if the steps did not stop
 the CoM and took no time of their own.
 """
@@ -46,12 +46,21 @@ from tests.paths import REPOSITORY
 EXCURSIONS_M = (0.02, 0.025, 0.03, 0.04, math.inf)
 ACCELERATIONS_RAD_S2 = (20.0, 40.0, math.inf)
 SPEED_UP = 1.5
-"""The candidate retimed must be at least this many times faster than the baseline retimed."""
+"""The shipped walk_forward retimed must be at least this many times faster than the baseline retimed."""
 TRANSFER_SLACK = 0.15
 GRID_SLACK = 0.01
 GRAVITY_M_S2 = 9.81
-BASELINE = REPOSITORY / "gaits" / "tulip" / "walk_forward.yaml"
-CANDIDATE = REPOSITORY / "examples" / "walk_forward_long_steps.yaml"
+SHIPPED = REPOSITORY / "gaits" / "tulip" / "walk_forward.yaml"
+BASELINE = b"""robot: tulip
+description: walk_forward before 7 swings of 18.3 cm replaced it, 12 swings of 10 cm (1.1 m).
+walk:
+  steps: 12
+  step_length_m: 0.10
+  lift_height_m: 0.04
+  com_height_m: 0.62
+  durations_s: {initial: 1.5, single_support: 2.0, double_support: 1.5, final: 1.5}
+"""
+"""walk_forward as it was when its retiming (29.2 s) was asked to become 1.5x faster."""
 
 
 def _durations(gait: Gait, grid_step_s: float, settings: list[tuple[float, float]]) -> dict:
@@ -128,17 +137,18 @@ def _analyse(label: str, gait: Gait, baseline_s: float, settings: list[tuple[flo
 
 
 def test_what_limits_the_retimed_walk() -> None:
-    baseline, candidate = load_gait(BASELINE), load_gait(CANDIDATE)
+    baseline = load_gait(SHIPPED.with_name("walk_forward_12_swings.yaml"), BASELINE)
+    candidate = load_gait(SHIPPED)
     (baseline_s, baseline_m), (candidate_s, candidate_m) = _retimed(baseline), _retimed(candidate)
     print()
     print(
-        f"gaitlab retime at {1000 * ZMP_EXCURSION_M:g} mm: shipped walk_forward {baseline_s:.3f} s for "
-        f"{baseline_m:.3f} m, {CANDIDATE.name} {candidate_s:.3f} s for {candidate_m:.3f} m: "
+        f"gaitlab retime at {1000 * ZMP_EXCURSION_M:g} mm: the 12 swings of 10 cm {baseline_s:.3f} s for "
+        f"{baseline_m:.3f} m, the shipped walk_forward {candidate_s:.3f} s for {candidate_m:.3f} m: "
         f"{baseline_s / candidate_s:.3f}x faster (bar {SPEED_UP}x)"
     )
     every = [(e, a) for e in EXCURSIONS_M for a in ACCELERATIONS_RAD_S2]
-    old = _analyse("walk_forward", baseline, baseline_s, every)
-    _analyse(CANDIDATE.stem, candidate, baseline_s, [(ZMP_EXCURSION_M, a) for a in ACCELERATIONS_RAD_S2])
+    old = _analyse("12 swings of 10 cm", baseline, baseline_s, every)
+    _analyse("walk_forward", candidate, baseline_s, [(ZMP_EXCURSION_M, a) for a in ACCELERATIONS_RAD_S2])
     unlimited = sum(d for _, d, _ in old[ZMP_EXCURSION_M, math.inf])
     assert unlimited > baseline_s / SPEED_UP, unlimited
     assert candidate_m == pytest.approx(baseline_m, abs=1e-3)

@@ -204,15 +204,17 @@ def _centroid_y_up(mask: np.ndarray, what: str) -> np.ndarray:
 
 # ---- the tests --------------------------------------------------------------------------------
 def test_gait_view_is_small_whole_and_error_free(viewer: HeadlessViewer, gait_recording: Path) -> None:
+    from gaitlab.phases.load import load_gait
     from gaitlab.present.rerun.gait import GAIT_TIMELINE
 
+    duration_s = load_gait(GAIT).duration_s
     size_mb = gait_recording.stat().st_size / 1e6
-    assert size_mb < GAIT_VIEW_LIMIT_MB, f"the 43.5 s gait view is {size_mb:.1f} MB"
+    assert size_mb < GAIT_VIEW_LIMIT_MB, f"the {duration_s:g} s gait view is {size_mb:.1f} MB"
     _open(viewer, gait_recording, "gait_view")
     assert viewer.errors() == {}, "errors right after loading"
     shot, _ = viewer.settled_screenshot()
     _keep(shot, "gait_view_start")
-    _assert_robot_inside(viewer, "gait_view", GAIT_TIMELINE, [0.0, 20.0, 43.5])
+    _assert_robot_inside(viewer, "gait_view", GAIT_TIMELINE, [0.0, duration_s / 2, duration_s])
     errors = _visit_every_tab(viewer, "gait_view", 10.0, GAIT_TIMELINE)
     assert errors == {}, errors
     assert [name.split()[0] for name in viewer.tab_names()] == ["balance", "angles", "velocities", "gravity"]

@@ -98,7 +98,7 @@ def render_in_subprocess(views: list[dict[str, Any]], folder: Path) -> dict[str,
 # The walk
 
 
-GAIT_MOTION = {"walk_forward": (1.10, 0.0, 0.0, 43.5), "turn_left": (0.0, 0.0, math.pi / 2, 26.0)}
+GAIT_MOTION = {"walk_forward": (1.10, 0.0, 0.0, 26.0), "turn_left": (0.0, 0.0, math.pi / 2, 26.0)}
 """(dx [m], dy [m], dyaw [rad], duration [s]) of the gaits walked here: those of the shipped
 walk_forward and turn_left (their tables' net_displacement and duration_s)."""
 

@@ -18,7 +18,7 @@ from runtime.soccer.strategy import Strategy
 PRIMITIVES = [
     Primitive("step_forward", 0.10, 0.0, 0.0, 8.5),
     Primitive("walk_forward_short", 0.30, 0.0, 0.0, 15.5),
-    Primitive("walk_forward", 1.10, 0.0, 0.0, 43.5),
+    Primitive("walk_forward", 1.10, 0.0, 0.0, 26.0),
     Primitive("step_backward", -0.06, 0.0, 0.0, 8.5),
     Primitive("step_left", 0.0, 0.08, 0.0, 12.6),
     Primitive("step_right", 0.0, -0.08, 0.0, 12.6),
