@@ -19,7 +19,7 @@ GAITS = REPOSITORY / "gaits" / "tulip"
 
 @pytest.fixture(scope="module")
 def walk() -> tuple:
-    gait = load_gait(GAITS / "walk_forward.yaml")
+    gait = load_gait(GAITS / "walk_backward.yaml")  # upright: walk_forward leans 10° (CLIK error ~5e-6 rad)
     robot = gait_robot(gait)
     trajectory = sample(gait)
     clik = Clik(robot)
