@@ -61,8 +61,13 @@ def test_export_is_deterministic_and_writes_csv_beside(exported_tables: Path, tm
 
 
 def test_table_metadata_carries_the_net_displacement(exported_tables: Path) -> None:
+    from runtime.config import load_yaml
+
+    walk = load_yaml(GAITS / "walk_forward.yaml").data["walk"]
     table = read_table(exported_tables / "walk_forward.table.npz")
-    assert table.metadata["net_displacement"]["dx_m"] == pytest.approx(1.1)
+    # (N - 1) steps of L (docs/phase-files.md, the footstep plan)
+    planned_m = (walk["steps"] - 1) * walk["step_length_m"]
+    assert table.metadata["net_displacement"]["dx_m"] == pytest.approx(planned_m, abs=1e-9)
     assert table.metadata["robot"] == "tulip"
 
 
