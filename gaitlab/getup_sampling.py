@@ -34,6 +34,8 @@ SPEED_SHARE = 0.95
 """A knot moves each joint at most this share of its speed limit at the profile's peak (2 Δq / T)."""
 SYMMETRIC = ("hip_roll", "hip_pitch", "knee", "ankle_pitch", "shoulder_pitch", "head_pitch")
 """The searched angles of a knot: left and right alike (roll mirrored), the head's pitch alone."""
+LIMIT_MARGIN_RAD = 1e-4
+"""Knots stay this far inside the joint ranges (their degrees, rounded, stay inside)."""
 COST_EVERY = 20
 """The cost is evaluated every this many physics steps."""
 
@@ -62,7 +64,7 @@ class Layout:
             p, s = parameter[index], sign[index]
             a, b = sorted((s * robot.limits.lower_rad[index], s * robot.limits.upper_rad[index]))
             low[p], high[p] = max(low[p], a), min(high[p], b)
-        return cls(parameter, sign, low, high)
+        return cls(parameter, sign, low + LIMIT_MARGIN_RAD, high - LIMIT_MARGIN_RAD)
 
     def joints_rad(self, x: np.ndarray) -> np.ndarray:
         """Joint angles [rad] of parameters `x` (..., len(SYMMETRIC)); unsearched joints 0."""
@@ -164,6 +166,17 @@ class Scorer:
             self.data.qpos[self.joint_q].copy(),
         )
 
+    def contacts(self) -> tuple[str, ...]:
+        """The bodies touching the floor in the state last given to `figures`."""
+        mujoco.mj_forward(self.model, self.data)
+        bodies = set()
+        for contact in self.data.contact[: self.data.ncon]:
+            for geom in (contact.geom1, contact.geom2):
+                body = int(self.model.geom_bodyid[geom])
+                if body:
+                    bodies.add(self.model.body(body).name)
+        return tuple(sorted(bodies))
+
     def cost(self, states: np.ndarray, ctrl: np.ndarray) -> float:
         """Cost of one rollout: `states` (steps, nstate) after each step under `ctrl` (steps, nu)."""
         w, total, n = self.weights, 0.0, states.shape[0]
@@ -192,12 +205,14 @@ class Knot:
     height_m: float
     com_to_feet_m: float
     rpy_rad: np.ndarray
+    contacts: tuple[str, ...]
+    """The links touching the floor there (MuJoCo's contacts)."""
 
 
 def predictive_sampling(
     robot: Robot,
     model: ServoModel,
-    start_state: np.ndarray,
+    start_states: np.ndarray,
     x_start: np.ndarray,
     knots: int,
     horizon: int,
@@ -209,8 +224,10 @@ def predictive_sampling(
     report: Callable[[int, Knot, float], None],
     guide: np.ndarray | None = None,
 ) -> list[Knot]:
-    """Commit `knots` knots from `start_state` (the joints at `x_start`), each the first of the best
-    of `samples` perturbed plans of `horizon` knots (`iterations` refinements around the best)."""
+    """Commit `knots` knots from `start_states` (poses, nstate; the joints at `x_start`), each the
+    first of the best of `samples` perturbed plans of `horizon` knots (`iterations` refinements around
+    the best) by their cost summed over the poses; perturbations are around `guide` (knots,
+    parameters) at first, then the best plan shifted. The knots reported are the first pose's."""
     layout = Layout.of(robot)
     speeds = parameter_speeds_rad_s(robot, layout)
     scorer = Scorer(robot, model, weights)
@@ -218,8 +235,8 @@ def predictive_sampling(
     guide = np.repeat(x_start[None], knots + horizon, axis=0) if guide is None else guide
     guide = np.vstack([guide, np.repeat(guide[-1:], knots + horizon, axis=0)])
     nominal = guide[:horizon].copy()
-    state, x_now = start_state.copy(), x_start.copy()
-    steps = round(KNOT_S / robot.control_period_s)
+    states, x_now = start_states.copy(), x_start.copy()
+    poses = states.shape[0]
     committed: list[Knot] = []
     for j in range(knots):
         best_plan, best_cost = nominal, math.inf
@@ -230,22 +247,53 @@ def predictive_sampling(
                 plans.append(center + sigma_rad * rng.standard_normal(center.shape))
             plans = [_feasible(layout, speeds, x_now, plan) for plan in plans]
             ctrl = np.array([_plan_controls(robot, layout, x_now, plan) for plan in plans])
-            states, _ = mj_rollout.rollout(model, data, state, ctrl)
-            for plan, rolled, c in zip(plans, states, ctrl, strict=True):
-                value = scorer.cost(rolled, c)
+            rolled, _ = mj_rollout.rollout(
+                model, data, np.tile(states, (len(plans), 1)), np.repeat(ctrl, poses, axis=0)
+            )
+            for i, plan in enumerate(plans):
+                value = sum(scorer.cost(rolled[i * poses + p], ctrl[i]) for p in range(poses))
                 if value < best_cost:
                     best_plan, best_cost = plan, value
-        ctrl = _plan_controls(robot, layout, x_now, best_plan[:1])
-        states, _ = mj_rollout.rollout(model, data, state, ctrl[None])
-        state = states[0, steps - 1]
-        height, tilt, com_m, _ = scorer.figures(state)
-        quat = scorer.data.qpos[scorer.base + 3 : scorer.base + 7]
-        knot = Knot(best_plan[0].copy(), tilt, height, com_m, _rpy_of_quat(quat))
+        step = _plan_controls(robot, layout, x_now, best_plan[:1])
+        moved, _ = mj_rollout.rollout(model, data, states, np.repeat(step[None], poses, axis=0))
+        states = moved[:, -1]
+        knot = knot_at(scorer, states[0], best_plan[0])
         committed.append(knot)
-        report(j, knot, best_cost)
+        report(j, knot, best_cost / poses)
         x_now = best_plan[0]
         nominal = np.vstack([best_plan[1:], guide[j + horizon : j + horizon + 1]])
     return committed
+
+
+def knot_at(scorer: Scorer, state: np.ndarray, x_rad: np.ndarray) -> Knot:
+    """The knot `x_rad` as reached in `state`."""
+    height, tilt, com_m, _ = scorer.figures(state)
+    quat = scorer.data.qpos[scorer.base + 3 : scorer.base + 7]
+    return Knot(x_rad.copy(), tilt, height, com_m, _rpy_of_quat(quat), scorer.contacts())
+
+
+def _advance(
+    scorer: Scorer, layout: Layout, data: mujoco.MjData, state: np.ndarray, x_now: np.ndarray, x_next: np.ndarray
+) -> tuple[np.ndarray, Knot]:
+    """Simulate one knot's move from `state` (the joints at `x_now`) to `x_next`: the new state, the knot."""
+    ctrl = _plan_controls(scorer.robot, layout, x_now, x_next[None])
+    states, _ = mj_rollout.rollout(scorer.model, data, state, ctrl[None])
+    return states[0, -1], knot_at(scorer, states[0, -1], x_next)
+
+
+def replay(
+    robot: Robot, model: ServoModel, start_state: np.ndarray, x_start: np.ndarray, xs_rad: np.ndarray
+) -> tuple[Knot, list[Knot]]:
+    """Simulate the knots `xs_rad` (knots, parameters) from `start_state`: the start and every knot as reached."""
+    layout, scorer = Layout.of(robot), Scorer(robot, model, Weights())
+    data = mujoco.MjData(model)
+    start = knot_at(scorer, start_state, x_start)
+    state, x_now, knots = start_state, x_start, []
+    for x in xs_rad:
+        state, knot = _advance(scorer, layout, data, state, x_now, x)
+        knots.append(knot)
+        x_now = x
+    return start, knots
 
 
 def _rpy_of_quat(quat_wxyz: np.ndarray) -> np.ndarray:
@@ -274,3 +322,31 @@ def _plan_controls(robot: Robot, layout: Layout, x_now: np.ndarray, plan: np.nda
         parts.append(segment_controls(robot, previous, q, KNOT_S))
         previous = q
     return np.vstack(parts)
+
+
+def keyframes_document(
+    robot: Robot, name: str, starts_from: str, lying: Knot, knots: list[Knot], description: str
+) -> dict[str, object]:
+    """The keyframe file (as a document) of `knots` after the canonical `lying` one: every joint
+    [deg], the torso's roll and pitch [deg] and the contacts as simulated at each knot."""
+    layout = Layout.of(robot)
+
+    def frame(index: int, knot: Knot) -> dict[str, object]:
+        q_deg = np.degrees(layout.joints_rad(knot.x_rad))
+        out: dict[str, object] = {"name": f"knot {index}"}
+        if index:
+            out["duration_s"] = KNOT_S
+        out["joints_deg"] = {n: round(float(a), 3) for n, a in zip(robot.joint_names, q_deg, strict=True)}
+        roll, pitch, _ = np.degrees(knot.rpy_rad)
+        out["torso_rpy_deg"] = [round(float(roll), 2), round(float(pitch), 2), 0]
+        out["contacts"] = list(knot.contacts) or list(lying.contacts)
+        return out
+
+    return {
+        "robot": robot.name,
+        "motion": "keyframes",
+        "name": name,
+        "description": description,
+        "starts_from": starts_from,
+        "keyframes": [frame(i, k) for i, k in enumerate([lying, *knots])],
+    }
