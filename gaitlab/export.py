@@ -192,6 +192,12 @@ def _encode_motion(task: ExportTask, started: float) -> Encoded:
     analysis = analyse_motion(load_motion(task.source, task.text))
     report = motion_checks(analysis)
     table = build_motion_table(analysis, report)
+    if analysis.motion.dynamics == "simulated":
+        from gaitlab.motion.simulated import simulated_checks
+
+        extra = simulated_checks(analysis.robot, table, analysis.motion.starts_from.value)
+        report = GaitReport(report.gait, report.source, report.results + tuple(extra))
+        table = build_motion_table(analysis, report)
     files = _files(analysis.motion.name, table, task.formats)
     return Encoded(task.source, files, report, time.perf_counter() - started)
 

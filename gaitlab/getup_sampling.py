@@ -82,7 +82,9 @@ class Layout:
         return np.clip(x, self.low_rad, self.high_rad)
 
 
-def segment_controls(robot: Robot, q_from_rad: np.ndarray, q_to_rad: np.ndarray, duration_s: float) -> np.ndarray:
+def segment_controls(
+    robot: Robot, q_from_rad: np.ndarray, q_to_rad: np.ndarray, duration_s: float
+) -> np.ndarray:
     """The servo model's ctrl K_P q_d + K_D q̇_d [N·m] for each physics step of a cosine move
     (steps, nq), PD alone (no feed-forward)."""
     steps = round(duration_s / robot.control_period_s)
@@ -93,7 +95,9 @@ def segment_controls(robot: Robot, q_from_rad: np.ndarray, q_to_rad: np.ndarray,
     return robot.kp_Nm_per_rad * q + robot.kd_Nms_per_rad * qd
 
 
-def speed_clipped(layout: Layout, speed_rad_s: np.ndarray, x_from: np.ndarray, x_to: np.ndarray) -> np.ndarray:
+def speed_clipped(
+    layout: Layout, speed_rad_s: np.ndarray, x_from: np.ndarray, x_to: np.ndarray
+) -> np.ndarray:
     """`x_to` moved toward `x_from` so that no joint's cosine move over `KNOT_S` exceeds `SPEED_SHARE` of
     its speed limit (peak 2 Δq / T), and clipped to the joint ranges."""
     x_to = np.clip(x_to, layout.low_rad, layout.high_rad)
@@ -190,7 +194,8 @@ class Scorer:
                 + w.com_over_feet * com_m**2
                 + w.posture * (k / n) * float(np.sum((q - self.robot.q_standing_rad) ** 2))
                 + w.saturation * float(np.sum(np.maximum(asked / self.robot.limits.torque_Nm - 1.0, 0.0)))
-                + w.feet_down * sum(max(self.data.xpos[f][2] - self.foot_floor_m, 0.0) ** 2 for f in self.feet)
+                + w.feet_down
+                * sum(max(self.data.xpos[f][2] - self.foot_floor_m, 0.0) ** 2 for f in self.feet)
             )
         return total
 
@@ -273,7 +278,12 @@ def knot_at(scorer: Scorer, state: np.ndarray, x_rad: np.ndarray) -> Knot:
 
 
 def _advance(
-    scorer: Scorer, layout: Layout, data: mujoco.MjData, state: np.ndarray, x_now: np.ndarray, x_next: np.ndarray
+    scorer: Scorer,
+    layout: Layout,
+    data: mujoco.MjData,
+    state: np.ndarray,
+    x_now: np.ndarray,
+    x_next: np.ndarray,
 ) -> tuple[np.ndarray, Knot]:
     """Simulate one knot's move from `state` (the joints at `x_now`) to `x_next`: the new state, the knot."""
     ctrl = _plan_controls(scorer.robot, layout, x_now, x_next[None])

@@ -18,8 +18,6 @@ from gaitlab.getup_templates import Template
 from runtime.errors import InputError
 
 if TYPE_CHECKING:
-    from gaitlab.motion.checks import MotionAnalysis
-    from gaitlab.motion.load import Motion
     from runtime.robot.model import Robot
     from runtime.sim.getup_rollout import LyingPose, ServoModel
     from runtime.sim.getup_run import GetUpRun
@@ -106,12 +104,12 @@ def search_table(template: Template, x: np.ndarray) -> tuple[JointTable, Robot]:
     inverse dynamics) and validated as the runtime validates it (`InputError` when refused)."""
     from gaitlab.motion.checks import motion_checks
     from gaitlab.motion.load import load_motion
-    from gaitlab.motion.table import build_motion_table
+    from gaitlab.motion.table import analyse_motion, build_motion_table
     from runtime.table_validation import validate_table
 
     source = Path(f"{template.name}.yaml")
     motion = load_motion(source, keyframe_yaml(template, x).encode())
-    analysis = _without_contacts(motion)
+    analysis = analyse_motion(motion, pd_alone=True)
     table = build_motion_table(analysis, motion_checks(analysis), analysis.contact)
     validate_table(table, analysis.robot, source, analysis.robot.control_period_s)
     return table, analysis.robot
@@ -194,28 +192,6 @@ def evaluate_fast(
     asked = max(outcome.torque_asked_peak_ratio for outcome in outcomes)
     cost += ASKED_WEIGHT * max(asked - 1.0, 0.0)
     return Evaluation(cost, len(times), len(poses), float(np.mean(times)) if times else math.nan, asked, why)
-
-
-def _without_contacts(motion: Motion) -> MotionAnalysis:
-    """`motion` sampled at its robot's control rate with zero contact torques and forces (PD alone)."""
-    from gaitlab.motion.checks import MotionAnalysis
-    from gaitlab.motion.contact_dynamics import ContactTorques
-    from gaitlab.motion.sample import sample_motion
-
-    robot = _robot_of(motion.robot_name)
-    samples = sample_motion(motion, 1.0 / robot.control_period_s)
-    n = len(samples.time_s)
-    zero = ContactTorques(
-        tau_Nm=np.zeros((n, robot.nq)),
-        force_feet_in_world_N=np.zeros((n, 2, 3)),
-        cop_feet_in_world_m=np.zeros((n, 2, 3)),
-        total_force_N=np.zeros(n),
-        residual=np.zeros((n, 6)),
-        points=[((), np.zeros((0, 3)), np.zeros((0, 3)))] * n,
-        contact_gap_m=np.zeros(n),
-        below_ground_m=np.zeros(n),
-    )
-    return MotionAnalysis(motion, robot, samples, zero)
 
 
 def _progress(run: GetUpRun, duration_s: float) -> float:

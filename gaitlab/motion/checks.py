@@ -37,6 +37,12 @@ NOT_APPLICABLE = (
 )
 
 
+SIMULATED_NOT_APPLICABLE = (
+    ("contact_support", "a simulated motion's contacts are MuJoCo's (gaitlab.motion.simulated)"),
+    ("contact_geometry", "a simulated motion's contacts are MuJoCo's (gaitlab.motion.simulated)"),
+)
+
+
 @dataclass(frozen=True)
 class MotionAnalysis:
     """A motion, its samples and its contact torques, for checks and the table."""
@@ -69,6 +75,15 @@ def motion_checks(analysis: MotionAnalysis) -> GaitReport:
             robot.joint_names,
             where_of,
         ),
+    ]
+    if analysis.motion.dynamics == "simulated":
+        return GaitReport(
+            analysis.motion.name,
+            str(analysis.motion.source),
+            tuple(results + _not_applicable(analysis, NOT_APPLICABLE + SIMULATED_NOT_APPLICABLE)),
+        )
+    results.insert(
+        2,
         worst_ratio(
             "joint_torque",
             motor_torque_ratio(robot, contact.tau_Nm, samples.qd_rad_s),
@@ -79,7 +94,7 @@ def motion_checks(analysis: MotionAnalysis) -> GaitReport:
             robot.joint_names,
             where_of,
         ),
-    ]
+    )
     import pinocchio as pin
 
     model = robot.pinocchio_floating_base
@@ -126,7 +141,13 @@ def motion_checks(analysis: MotionAnalysis) -> GaitReport:
             "the contacts bearing weight touch one floor at the planned torso orientation, no other link below it",
         )
     )
-    results += [
+    results += _not_applicable(analysis, NOT_APPLICABLE)
+    return GaitReport(analysis.motion.name, str(analysis.motion.source), tuple(results))
+
+
+def _not_applicable(analysis: MotionAnalysis, checks: tuple[tuple[str, str], ...]) -> list[CheckResult]:
+    """The checks (name, why) that do not apply to `analysis`, as results."""
+    return [
         CheckResult(
             name,
             Status.NOT_APPLICABLE,
@@ -136,6 +157,5 @@ def motion_checks(analysis: MotionAnalysis) -> GaitReport:
             Where(0.0, 0, analysis.motion.keyframes[0].name),
             why,
         )
-        for name, why in NOT_APPLICABLE
+        for name, why in checks
     ]
-    return GaitReport(analysis.motion.name, str(analysis.motion.source), tuple(results))

@@ -64,6 +64,20 @@ class ContactTorques:
     below_ground_m: np.ndarray
     """(n,) how far any link reaches below the weight-bearing links' floor [m] (it would touch first)."""
 
+    @classmethod
+    def none(cls, samples: int, nq: int) -> ContactTorques:
+        """Zero torques and forces for `samples` samples of `nq` joints (a motion played by PD alone)."""
+        return cls(
+            tau_Nm=np.zeros((samples, nq)),
+            force_feet_in_world_N=np.zeros((samples, 2, 3)),
+            cop_feet_in_world_m=np.zeros((samples, 2, 3)),
+            total_force_N=np.zeros(samples),
+            residual=np.zeros((samples, 6)),
+            points=[((), np.zeros((0, 3)), np.zeros((0, 3)))] * samples,
+            contact_gap_m=np.zeros(samples),
+            below_ground_m=np.zeros(samples),
+        )
+
 
 def shape_points_in_link(robot: Robot, link: str) -> np.ndarray:
     """(p, 3) candidate contact points of a link in its own frame [m]."""

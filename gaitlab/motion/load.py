@@ -51,6 +51,8 @@ class Motion:
     friction_coefficient: float
     keyframes: tuple[Keyframe, ...]
     source_sha256: str
+    dynamics: str = "quasi_static"
+    """`quasi_static` (the declared contacts' torques) or `simulated` (MuJoCo's, `gaitlab.motion.simulated`)."""
 
     @property
     def duration_s(self) -> float:
@@ -192,4 +194,5 @@ def motion_from_spec(spec: KeyframeFile, document: YamlDocument, text: bytes | N
         friction_coefficient=spec.friction_coefficient or robot.ground_friction_coefficient,
         keyframes=tuple(keyframes),
         source_sha256=hashlib.sha256(document.path.read_bytes() if text is None else text).hexdigest(),
+        dynamics=spec.dynamics,
     )

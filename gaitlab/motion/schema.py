@@ -76,6 +76,13 @@ class KeyframeFile(StrictModel):
         default=None,
         description="Friction the contact forces may use (default: the robot's ground_friction_coefficient).",
     )
+    dynamics: Literal["quasi_static", "simulated"] = Field(
+        default="quasi_static",
+        description="`quasi_static`: the torques are those of the declared contacts with the torso at rest "
+        "(`gaitlab.motion.contact_dynamics`). `simulated`: a dynamic motion (hops, throws) played by PD "
+        "alone; its torque check is MuJoCo's inverse dynamics (`mj_inverse`) of the motion simulated from "
+        "lying poses, with the contacts the simulation makes (docs/getup.md).",
+    )
     keyframes: Annotated[list[KeyframeSpec], Field(min_length=2)] = Field(
         description="The start posture, then each posture reached in turn."
     )

@@ -29,10 +29,13 @@ from runtime.robot.side import SIDES
 from runtime.table import JointTable
 
 
-def analyse_motion(motion: Motion) -> MotionAnalysis:
-    """Sample `motion` at its robot's control rate and solve its contact torques."""
+def analyse_motion(motion: Motion, pd_alone: bool | None = None) -> MotionAnalysis:
+    """Sample `motion` at its robot's control rate and solve its contact torques; with `pd_alone`
+    (default: a `simulated` motion's) the torques and forces are zero: the motion is played by PD alone."""
     robot = _robot(motion.robot_name)
     samples = sample_motion(motion, 1.0 / robot.control_period_s)
+    if motion.dynamics == "simulated" if pd_alone is None else pd_alone:
+        return MotionAnalysis(motion, robot, samples, ContactTorques.none(len(samples.time_s), robot.nq))
     return MotionAnalysis(motion, robot, samples, contact_torques(robot, motion, samples))
 
 
@@ -63,6 +66,8 @@ def build_motion_table(
     """The joint table of an analysed, checked keyframe motion; `static` (the contact torques at rest,
     `tau_gravity_Nm`) is solved unless given."""
     motion, robot, samples, contact = analysis.motion, analysis.robot, analysis.samples, analysis.contact
+    if static is None and motion.dynamics == "simulated":
+        static = contact
     if static is None:
         static = contact_torques(
             robot, motion, replace(samples, qd_rad_s=0 * samples.qd_rad_s, qdd_rad_s2=0 * samples.qdd_rad_s2)
