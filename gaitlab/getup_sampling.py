@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import mujoco
@@ -23,6 +24,7 @@ from mujoco import rollout as mj_rollout
 
 from runtime.maths.profile import cosine_profile
 from runtime.sim.getup_rollout import STATE_SPEC
+from runtime.sim.getup_run import LyingStart
 
 if TYPE_CHECKING:
     from runtime.robot.model import Robot
@@ -128,6 +130,8 @@ class Weights:
     """|q − standing|² [rad²], weighted by the share of the horizon passed."""
     saturation: float = 0.02
     """Σ over joints of max(|PD asked| / limit − 1, 0)."""
+    calm: float = 0.0
+    """|torso velocity|² (linear [m/s] and angular [rad/s]): slow, repeatable motions."""
     feet_down: float = 30.0
     """Σ over feet of (foot height above its lying height)² [m²]: feet on the floor."""
 
@@ -358,5 +362,197 @@ def keyframes_document(
         "name": name,
         "description": description,
         "starts_from": starts_from,
+        "dynamics": "simulated",
         "keyframes": [frame(i, k) for i, k in enumerate([lying, *knots])],
     }
+
+
+def guide_of(robot: Robot, motion_path: Path) -> np.ndarray:
+    """The keyframe file at `motion_path` sampled every `KNOT_S` after its first keyframe, as knot
+    parameters (knots, len(SYMMETRIC)) [rad]: the plan the search perturbs first."""
+    from gaitlab.motion.load import load_motion
+    from gaitlab.motion.sample import sample_motion
+
+    samples = sample_motion(load_motion(motion_path), 1.0 / KNOT_S)
+    layout = Layout.of(robot)
+    return np.array([layout.parameters_of(q) for q in samples.q_rad[1:]])
+
+
+@dataclass(frozen=True)
+class Search:
+    """What `plan_get_up` searches: from where, around which plan, how hard."""
+
+    start: LyingStart
+    pose_seeds: tuple[int, ...]
+    guide_rad: np.ndarray
+    horizon: int = 5
+    samples: int = 20
+    iterations: int = 2
+    sigma_rad: float = 0.2
+    weights: Weights = Weights()
+    seed: int = 0
+
+
+def ramped_starts(robot: Robot, model: ServoModel, start: LyingStart, seeds: tuple[int, ...]) -> np.ndarray:
+    """The states (poses, nstate) after laying the robot down at `seeds` (`lying_pose`) and ramping its
+    joints to the canonical lying posture (all 0) over `GET_UP_RAMP_S`, as the player starts a table."""
+    from runtime.sim.getup_rollout import lying_pose
+    from runtime.sim.getup_run import GET_UP_RAMP_S
+
+    layout, data = Layout.of(robot), mujoco.MjData(model)
+    starts = []
+    for seed in seeds:
+        pose = lying_pose(robot, start, seed)
+        ramp = segment_controls(robot, pose.q_rad, layout.joints_rad(np.zeros(len(SYMMETRIC))), GET_UP_RAMP_S)
+        starts.append(mj_rollout.rollout(model, data, pose.state, ramp[None])[0][0, -1])
+    return np.array(starts)
+
+
+def plan_get_up(
+    robot: Robot, search: Search, report: Callable[[int, Knot, float], None]
+) -> tuple[Knot, list[Knot]]:
+    """Lay the robot down at `search.pose_seeds` (`lying_pose`), ramp each to the canonical lying
+    posture (all joints 0) as the player would (`GET_UP_RAMP_S`), then `predictive_sampling` one knot
+    per guide knot; the first pose's lying knot and committed knots."""
+    from runtime.sim.getup_rollout import servo_model
+
+    model = servo_model(robot)
+    x0 = np.zeros(len(SYMMETRIC))
+    starts = ramped_starts(robot, model, search.start, search.pose_seeds)
+    scorer = Scorer(robot, model, search.weights)
+    lying = knot_at(scorer, starts[0], x0)
+    knots = predictive_sampling(
+        robot,
+        model,
+        starts,
+        x0,
+        len(search.guide_rad),
+        search.horizon,
+        search.samples,
+        search.iterations,
+        search.sigma_rad,
+        search.weights,
+        np.random.default_rng(search.seed),
+        report,
+        guide=search.guide_rad,
+    )
+    return lying, knots
+
+
+RISE_DEG = {
+    "deep": ((150, 30), (145, 30), (135, 28), (120, 25), (100, 20), (80, 15), (60, 10), (45, 5), (30, 0)),
+    "upright": ((120, 5), (110, 8), (100, 10), (80, 10), (60, 8), (45, 5), (30, 0)),
+}
+"""Quasi-static rises, from a deep squat (torso forward) or a squat with the torso upright: (knee
+[deg], torso lean forward [deg]) per knot; the hips and ankles are solved to keep the CoM over the
+feet with the soles flat (`rise_path`)."""
+RISE_HOLD_KNOTS = 3
+"""The standing posture is held this many knots at the end of a rise."""
+
+
+def balanced_posture(robot: Robot, model: ServoModel, knee_rad: float, lean_rad: float) -> np.ndarray:
+    """Knot parameters [rad] with `knee_rad`, the torso leaning `lean_rad` forward when the soles are
+    flat, and the hip and ankle pitch that put the CoM over the middle of the feet (least squares
+    within the joint ranges); other joints 0."""
+    from scipy.optimize import least_squares
+
+    layout = Layout.of(robot)
+    data = mujoco.MjData(model)
+    joint_q = np.array([int(model.joint(n).qposadr[0]) for n in robot.joint_names])
+    feet = [model.body("left_foot").id, model.body("right_foot").id]
+    mass = model.body_mass / model.body_mass.sum()
+    hip, knee, ankle = (SYMMETRIC.index(n) for n in ("hip_pitch", "knee", "ankle_pitch"))
+
+    def posture(v: np.ndarray) -> np.ndarray:
+        x = np.zeros(len(SYMMETRIC))
+        x[hip], x[knee], x[ankle] = v[0], knee_rad, v[1]
+        return x
+
+    def residual(v: np.ndarray) -> list[float]:
+        mujoco.mj_resetData(model, data)
+        data.qpos[joint_q] = layout.joints_rad(posture(v))
+        mujoco.mj_kinematics(model, data)
+        foot = data.xmat[feet[0]].reshape(3, 3)
+        com = foot.T @ (mass @ data.xipos - 0.5 * (data.xpos[feet[0]] + data.xpos[feet[1]]))
+        torso = foot.T  # the torso's orientation with the soles flat
+        return [com[0] / 0.01, (math.atan2(torso[0, 2], torso[2, 2]) - lean_rad) / 0.2]
+
+    bounds = ([layout.low_rad[hip], layout.low_rad[ankle]], [layout.high_rad[hip], layout.high_rad[ankle]])
+    found = least_squares(residual, [-1.0, -0.6], bounds=bounds)
+    return posture(found.x)
+
+
+def rise_path(
+    robot: Robot, model: ServoModel, rise_deg: tuple[tuple[float, float], ...], hold: int = 0
+) -> np.ndarray:
+    """The knots of a quasi-static rise (`rise_deg`: (knee, lean) [deg] per knot, the first held
+    `hold` more knots), then the standing posture held `RISE_HOLD_KNOTS` knots (knots,
+    len(SYMMETRIC)) [rad]."""
+    layout = Layout.of(robot)
+    steps = [rise_deg[0]] * hold + list(rise_deg)
+    rise = [balanced_posture(robot, model, math.radians(knee), math.radians(lean)) for knee, lean in steps]
+    standing = layout.parameters_of(robot.q_standing_rad)
+    return np.array([*rise, *[standing] * (1 + RISE_HOLD_KNOTS)])
+
+
+STOOD_TILT_RAD = 0.35
+"""`refine` counts a pose standing when its torso ends within this of vertical..."""
+STOOD_HEIGHT_SHARE = 0.9
+"""...and at least this share of the standing torso height up."""
+
+
+def whole_motion_cost(
+    scorer: Scorer, data: mujoco.MjData, starts: np.ndarray, x_start: np.ndarray, xs_rad: np.ndarray
+) -> tuple[float, int]:
+    """The knots `xs_rad` played open loop to their end from every state of `starts`: the cost (per
+    pose 5 when it does not stand, plus its final tilt [rad] and height error [m]) and how many stood."""
+    layout = Layout.of(scorer.robot)
+    ctrl = _plan_controls(scorer.robot, layout, x_start, xs_rad)
+    rolled, _ = mj_rollout.rollout(scorer.model, data, starts, np.repeat(ctrl[None], len(starts), axis=0))
+    total, stood = 0.0, 0
+    for final in rolled[:, -1]:
+        height, tilt, _, _ = scorer.figures(final)
+        up = tilt < STOOD_TILT_RAD and height > STOOD_HEIGHT_SHARE * scorer.standing_height_m
+        stood += up
+        total += (0.0 if up else 5.0) + tilt + abs(scorer.standing_height_m - height)
+    return total, stood
+
+
+def refine(
+    robot: Robot,
+    model: ServoModel,
+    starts: np.ndarray,
+    x_start: np.ndarray,
+    xs_rad: np.ndarray,
+    knots: slice,
+    rounds: int,
+    population: int,
+    sigma_rad: float,
+    rng: np.random.Generator,
+    report: Callable[[int, float, int], None],
+) -> np.ndarray:
+    """Cross-entropy search of the `knots` of `xs_rad` (the others fixed) by `whole_motion_cost` from
+    `starts`: the best knots found (all of them, within the ranges and speed limits)."""
+    layout = Layout.of(robot)
+    speeds = parameter_speeds_rad_s(robot, layout)
+    scorer, data = Scorer(robot, model, Weights()), mujoco.MjData(model)
+    best_xs = _feasible(layout, speeds, x_start, xs_rad)
+    best, stood = whole_motion_cost(scorer, data, starts, x_start, best_xs)
+    report(0, best, stood)
+    mean, spread = best_xs[knots].copy(), np.full_like(best_xs[knots], sigma_rad)
+    for r in range(1, rounds + 1):
+        found = []
+        for _ in range(population):
+            xs = best_xs.copy()
+            xs[knots] = mean + spread * rng.standard_normal(mean.shape)
+            xs = _feasible(layout, speeds, x_start, xs)
+            cost, up = whole_motion_cost(scorer, data, starts, x_start, xs)
+            found.append((cost, xs))
+            if cost < best:
+                best, stood, best_xs = cost, up, xs
+        found.sort(key=lambda pair: pair[0])
+        elite = np.array([xs[knots] for _, xs in found[: max(population // 4, 1)]])
+        mean = elite.mean(axis=0)
+        spread = np.maximum(0.5 * elite.std(axis=0) + 0.5 * spread, 0.1 * sigma_rad)
+        report(r, best, stood)
+    return best_xs
