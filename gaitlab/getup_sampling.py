@@ -338,6 +338,16 @@ def _plan_controls(robot: Robot, layout: Layout, x_now: np.ndarray, plan: np.nda
     return np.vstack(parts)
 
 
+def _signed_tilt_deg(knot: Knot) -> float:
+    """The knot's torso tilt [deg] as a pitch: positive when the torso's front faces the floor. Roll and
+    pitch of a torso past 90° flip (roll ±180°), and the planned tilt between two such keyframes would
+    swing through 90°; a pitch alone keeps the interpolated tilt between the keyframes'."""
+    from runtime.maths.rotations import rpy_to_matrix
+
+    forward_z = float(rpy_to_matrix(knot.rpy_rad)[2, 0])
+    return math.degrees(knot.tilt_rad) * (1.0 if forward_z <= 0 else -1.0)
+
+
 def keyframes_document(
     robot: Robot, name: str, starts_from: str, lying: Knot, knots: list[Knot], description: str
 ) -> dict[str, object]:
@@ -351,8 +361,7 @@ def keyframes_document(
         if index:
             out["duration_s"] = KNOT_S
         out["joints_deg"] = {n: round(float(a), 3) for n, a in zip(robot.joint_names, q_deg, strict=True)}
-        roll, pitch, _ = np.degrees(knot.rpy_rad)
-        out["torso_rpy_deg"] = [round(float(roll), 2), round(float(pitch), 2), 0]
+        out["torso_rpy_deg"] = [0, round(_signed_tilt_deg(knot), 2), 0]
         out["contacts"] = list(knot.contacts) or list(lying.contacts)
         return out
 

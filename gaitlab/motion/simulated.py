@@ -34,9 +34,10 @@ MAX_BASE_RESIDUAL_SHARE = 0.01
 """The floating base's inverse-dynamics force may be at most this share of the weight: the contacts
 explain the motion. It is exact (1e-11) but at the steps where a contact appears and MuJoCo's forward
 solver stops at its own tolerance (measured up to 6e-4 of the weight)."""
-INVERSE_TOLERANCE_NM = 0.01
+INVERSE_TOLERANCE_NM = 0.05
 """How far the joint forces of `inverse_dynamics_Nm` may differ from those that moved the simulation
-[N·m] (`tests/gaitlab/test_simulated_motion.py`); the torque check allows a motor this over its limit."""
+[N·m] where the forward solver stops at its tolerance (`tests/gaitlab/test_simulated_motion.py`; up to
+0.025 N·m measured on a get-up table); the torque check allows a motor this over its limit."""
 
 
 def inverse_dynamics_Nm(

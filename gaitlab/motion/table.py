@@ -7,7 +7,7 @@ The columns of a walk that assume the soles carry the robot are filled as follow
 torso's origin with world axes (the motion does not plan where the torso is), the ZMP is the CoM's
 ground projection in that frame, and the static and ZMP margins are NaN (they do not apply).
 `tau_gravity_Nm` is the declared contacts' static torque (q̇ = q̈ = 0), `tau_feedforward_Nm` the motion's
-(`gaitlab.motion.contact_dynamics`) plus the viscous gearbox friction.
+(`gaitlab.motion.contact_dynamics`) plus the viscous gearbox friction; a `simulated` motion has neither (PD alone).
 """
 
 from __future__ import annotations
@@ -94,7 +94,8 @@ def build_motion_table(
         "zmp_margin_m": np.full(n, np.nan),
         "transform_left_sole_to_world": soles[:, 0],
         "transform_right_sole_to_world": soles[:, 1],
-        "tau_feedforward_Nm": contact.tau_Nm + robot.damping_Nms_per_rad * samples.qd_rad_s,
+        "tau_feedforward_Nm": contact.tau_Nm
+        + (0.0 if motion.dynamics == "simulated" else robot.damping_Nms_per_rad * samples.qd_rad_s),
         "force_left_in_world_N": contact.force_feet_in_world_N[:, 0],
         "force_right_in_world_N": contact.force_feet_in_world_N[:, 1],
         "cop_left_in_world_m": contact.cop_feet_in_world_m[:, 0],
