@@ -62,10 +62,10 @@ class Layout:
                     mirrored = name.startswith("right_") and short.endswith(("roll", "yaw"))
                     sign[index] = -1.0 if mirrored else 1.0
         low, high = np.full(len(SYMMETRIC), -np.inf), np.full(len(SYMMETRIC), np.inf)
-        for index in np.flatnonzero(parameter >= 0):
-            p, s = parameter[index], sign[index]
-            a, b = sorted((s * robot.limits.lower_rad[index], s * robot.limits.upper_rad[index]))
-            low[p], high[p] = max(low[p], a), min(high[p], b)
+        for joint in np.flatnonzero(parameter >= 0):
+            j, s = int(parameter[joint]), sign[joint]
+            a, b = sorted((s * robot.limits.lower_rad[joint], s * robot.limits.upper_rad[joint]))
+            low[j], high[j] = max(low[j], a), min(high[j], b)
         return cls(parameter, sign, low + LIMIT_MARGIN_RAD, high - LIMIT_MARGIN_RAD)
 
     def joints_rad(self, x: np.ndarray) -> np.ndarray:
@@ -514,13 +514,17 @@ def whole_motion_cost(
     scorer: Scorer, data: mujoco.MjData, starts: np.ndarray, x_start: np.ndarray, xs_rad: np.ndarray
 ) -> tuple[float, int]:
     """The knots `xs_rad` played open loop to their end from every state of `starts`: the cost (per
-    pose 5 when it does not stand, plus its final tilt [rad] and height error [m]) and how many stood."""
+    pose 5 when it does not stand, plus its final tilt [rad] and torso height error [m], plus their mean
+    over the knots: how long it stayed up) and how many stood."""
     layout = Layout.of(scorer.robot)
     ctrl = _plan_controls(scorer.robot, layout, x_start, xs_rad)
     rolled, _ = mj_rollout.rollout(scorer.model, data, starts, np.repeat(ctrl[None], len(starts), axis=0))
     total, stood = 0.0, 0
-    for final in rolled[:, -1]:
-        height, tilt, _, _ = scorer.figures(final)
+    knot_steps = round(KNOT_S / scorer.robot.control_period_s)
+    for states in rolled:
+        for k in range(knot_steps - 1, len(states), knot_steps):
+            height, tilt, _, _ = scorer.figures(states[k])
+            total += (tilt + abs(scorer.standing_height_m - height)) / len(xs_rad)
         up = tilt < STOOD_TILT_RAD and height > STOOD_HEIGHT_SHARE * scorer.standing_height_m
         stood += up
         total += (0.0 if up else 5.0) + tilt + abs(scorer.standing_height_m - height)
