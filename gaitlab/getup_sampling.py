@@ -18,17 +18,15 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-import mujoco
 import numpy as np
-from mujoco import rollout as mj_rollout
 
 from runtime.maths.profile import cosine_profile
-from runtime.sim.getup_rollout import STATE_SPEC
-from runtime.sim.getup_run import LyingStart
 
 if TYPE_CHECKING:
     from runtime.robot.model import Robot
     from runtime.sim.getup_rollout import ServoModel
+    from runtime.sim.getup_run import LyingStart
+    from runtime.sim.knot_sim import KnotSim
 
 KNOT_S = 0.3
 """Time between knots [s]."""
@@ -140,66 +138,26 @@ class Scorer:
     """Cost of rolled-out states on the servo model (torso height, tilt, CoM over the feet, posture,
     torque asked beyond the limits)."""
 
-    def __init__(self, robot: Robot, model: ServoModel, weights: Weights) -> None:
-        self.robot, self.model, self.weights = robot, model, weights
-        self.data = mujoco.MjData(model)
-        self.joint_q = np.array([int(model.joint(n).qposadr[0]) for n in robot.joint_names])
-        self.joint_v = np.array([int(model.joint(n).dofadr[0]) for n in robot.joint_names])
-        self.base = int(model.joint("floating_base").qposadr[0])
-        self.torso = model.body("torso").id
-        self.feet = [model.body("left_foot").id, model.body("right_foot").id]
-        self.mass = model.body_mass / model.body_mass.sum()
-        self.standing_height_m = self._standing_height_m()
-        self.foot_floor_m = 0.05
+    FOOT_FLOOR_M = 0.05
+    """A foot origin higher than this above the floor counts as lifted [m]."""
 
-    def _standing_height_m(self) -> float:
-        mujoco.mj_resetData(self.model, self.data)
-        self.data.qpos[self.joint_q] = self.robot.q_standing_rad
-        mujoco.mj_kinematics(self.model, self.data)
-        lowest = min(self.data.xpos[f][2] for f in self.feet)
-        return float(self.data.xpos[self.torso][2] - lowest)
-
-    def figures(self, state: np.ndarray) -> tuple[float, float, float, np.ndarray]:
-        """Torso height [m], tilt [rad], CoM-to-feet distance in the ground plane [m], joints [rad]."""
-        mujoco.mj_setState(self.model, self.data, state, STATE_SPEC)
-        mujoco.mj_kinematics(self.model, self.data)
-        x, y = self.data.qpos[self.base + 4], self.data.qpos[self.base + 5]
-        tilt = math.acos(min(max(1.0 - 2.0 * (x * x + y * y), -1.0), 1.0))
-        com = self.mass @ self.data.xipos
-        feet = 0.5 * (self.data.xpos[self.feet[0]] + self.data.xpos[self.feet[1]])
-        return (
-            float(self.data.xpos[self.torso][2]),
-            tilt,
-            float(np.hypot(*(com[:2] - feet[:2]))),
-            self.data.qpos[self.joint_q].copy(),
-        )
-
-    def contacts(self) -> tuple[str, ...]:
-        """The bodies touching the floor in the state last given to `figures`."""
-        mujoco.mj_forward(self.model, self.data)
-        bodies = set()
-        for contact in self.data.contact[: self.data.ncon]:
-            for geom in (contact.geom1, contact.geom2):
-                body = int(self.model.geom_bodyid[geom])
-                if body:
-                    bodies.add(self.model.body(body).name)
-        return tuple(sorted(bodies))
+    def __init__(self, sim: KnotSim, weights: Weights) -> None:
+        self.sim, self.robot, self.weights = sim, sim.robot, weights
 
     def cost(self, states: np.ndarray, ctrl: np.ndarray) -> float:
         """Cost of one rollout: `states` (steps, nstate) after each step under `ctrl` (steps, nu)."""
-        w, total, n = self.weights, 0.0, states.shape[0]
+        w, robot, total, n = self.weights, self.robot, 0.0, states.shape[0]
         for k in range(COST_EVERY - 1, n, COST_EVERY):
-            height, tilt, com_m, q = self.figures(states[k])
-            qd = self.data.qvel[self.joint_v]
-            asked = np.abs(ctrl[k] - self.robot.kp_Nm_per_rad * q - self.robot.kd_Nms_per_rad * qd)
+            f = self.sim.figures(states[k])
+            asked = np.abs(ctrl[k] - robot.kp_Nm_per_rad * f.q_rad - robot.kd_Nms_per_rad * f.qd_rad_s)
             total += (
-                w.height * (self.standing_height_m - height) ** 2
-                + w.upright * (1.0 - math.cos(tilt))
-                + w.com_over_feet * com_m**2
-                + w.posture * (k / n) * float(np.sum((q - self.robot.q_standing_rad) ** 2))
-                + w.saturation * float(np.sum(np.maximum(asked / self.robot.limits.torque_Nm - 1.0, 0.0)))
-                + w.feet_down
-                * sum(max(self.data.xpos[f][2] - self.foot_floor_m, 0.0) ** 2 for f in self.feet)
+                w.height * (self.sim.standing_height_m - f.height_m) ** 2
+                + w.upright * (1.0 - math.cos(f.tilt_rad))
+                + w.com_over_feet * f.com_to_feet_m**2
+                + w.posture * (k / n) * float(np.sum((f.q_rad - robot.q_standing_rad) ** 2))
+                + w.saturation * float(np.sum(np.maximum(asked / robot.limits.torque_Nm - 1.0, 0.0)))
+                + w.calm * float(np.sum(f.base_velocity**2))
+                + w.feet_down * float(np.sum(np.maximum(f.feet_height_m - self.FOOT_FLOOR_M, 0.0) ** 2))
             )
         return total
 
@@ -237,10 +195,12 @@ def predictive_sampling(
     first of the best of `samples` perturbed plans of `horizon` knots (`iterations` refinements around
     the best) by their cost summed over the poses; perturbations are around `guide` (knots,
     parameters) at first, then the best plan shifted. The knots reported are the first pose's."""
+    from runtime.sim.knot_sim import KnotSim
+
     layout = Layout.of(robot)
     speeds = parameter_speeds_rad_s(robot, layout)
-    scorer = Scorer(robot, model, weights)
-    data = mujoco.MjData(model)
+    sim = KnotSim(robot, model)
+    scorer = Scorer(sim, weights)
     guide = np.repeat(x_start[None], knots + horizon, axis=0) if guide is None else guide
     guide = np.vstack([guide, np.repeat(guide[-1:], knots + horizon, axis=0)])
     nominal = guide[:horizon].copy()
@@ -256,17 +216,14 @@ def predictive_sampling(
                 plans.append(center + sigma_rad * rng.standard_normal(center.shape))
             plans = [_feasible(layout, speeds, x_now, plan) for plan in plans]
             ctrl = np.array([_plan_controls(robot, layout, x_now, plan) for plan in plans])
-            rolled, _ = mj_rollout.rollout(
-                model, data, np.tile(states, (len(plans), 1)), np.repeat(ctrl, poses, axis=0)
-            )
+            rolled = sim.rollout(np.tile(states, (len(plans), 1)), np.repeat(ctrl, poses, axis=0))
             for i, plan in enumerate(plans):
                 value = sum(scorer.cost(rolled[i * poses + p], ctrl[i]) for p in range(poses))
                 if value < best_cost:
                     best_plan, best_cost = plan, value
         step = _plan_controls(robot, layout, x_now, best_plan[:1])
-        moved, _ = mj_rollout.rollout(model, data, states, np.repeat(step[None], poses, axis=0))
-        states = moved[:, -1]
-        knot = knot_at(scorer, states[0], best_plan[0])
+        states = sim.rollout(states, np.repeat(step[None], poses, axis=0))[:, -1]
+        knot = knot_at(sim, states[0], best_plan[0])
         committed.append(knot)
         report(j, knot, best_cost / poses)
         x_now = best_plan[0]
@@ -274,40 +231,25 @@ def predictive_sampling(
     return committed
 
 
-def knot_at(scorer: Scorer, state: np.ndarray, x_rad: np.ndarray) -> Knot:
+def knot_at(sim: KnotSim, state: np.ndarray, x_rad: np.ndarray) -> Knot:
     """The knot `x_rad` as reached in `state`."""
-    height, tilt, com_m, _ = scorer.figures(state)
-    quat = scorer.data.qpos[scorer.base + 3 : scorer.base + 7]
-    return Knot(x_rad.copy(), tilt, height, com_m, _rpy_of_quat(quat), scorer.contacts())
-
-
-def _advance(
-    scorer: Scorer,
-    layout: Layout,
-    data: mujoco.MjData,
-    state: np.ndarray,
-    x_now: np.ndarray,
-    x_next: np.ndarray,
-) -> tuple[np.ndarray, Knot]:
-    """Simulate one knot's move from `state` (the joints at `x_now`) to `x_next`: the new state, the knot."""
-    ctrl = _plan_controls(scorer.robot, layout, x_now, x_next[None])
-    states, _ = mj_rollout.rollout(scorer.model, data, state, ctrl[None])
-    return states[0, -1], knot_at(scorer, states[0, -1], x_next)
+    f = sim.figures(state)
+    return Knot(
+        x_rad.copy(), f.tilt_rad, f.height_m, f.com_to_feet_m, _rpy_of_quat(f.quat_wxyz), sim.contacts(state)
+    )
 
 
 def replay(
     robot: Robot, model: ServoModel, start_state: np.ndarray, x_start: np.ndarray, xs_rad: np.ndarray
 ) -> tuple[Knot, list[Knot]]:
     """Simulate the knots `xs_rad` (knots, parameters) from `start_state`: the start and every knot as reached."""
-    layout, scorer = Layout.of(robot), Scorer(robot, model, Weights())
-    data = mujoco.MjData(model)
-    start = knot_at(scorer, start_state, x_start)
-    state, x_now, knots = start_state, x_start, []
-    for x in xs_rad:
-        state, knot = _advance(scorer, layout, data, state, x_now, x)
-        knots.append(knot)
-        x_now = x
-    return start, knots
+    from runtime.sim.knot_sim import KnotSim
+
+    layout, sim = Layout.of(robot), KnotSim(robot, model)
+    steps = round(KNOT_S / robot.control_period_s)
+    states = sim.rollout(start_state, _plan_controls(robot, layout, x_start, xs_rad)[None])[0]
+    knots = [knot_at(sim, states[(k + 1) * steps - 1], x) for k, x in enumerate(xs_rad)]
+    return knot_at(sim, start_state, x_start), knots
 
 
 def _rpy_of_quat(quat_wxyz: np.ndarray) -> np.ndarray:
@@ -407,13 +349,14 @@ def ramped_starts(robot: Robot, model: ServoModel, start: LyingStart, seeds: tup
     joints to the canonical lying posture (all 0) over `GET_UP_RAMP_S`, as the player starts a table."""
     from runtime.sim.getup_rollout import lying_pose
     from runtime.sim.getup_run import GET_UP_RAMP_S
+    from runtime.sim.knot_sim import KnotSim
 
-    layout, data = Layout.of(robot), mujoco.MjData(model)
+    layout, sim = Layout.of(robot), KnotSim(robot, model)
     starts = []
     for seed in seeds:
         pose = lying_pose(robot, start, seed)
         ramp = segment_controls(robot, pose.q_rad, layout.joints_rad(np.zeros(len(SYMMETRIC))), GET_UP_RAMP_S)
-        starts.append(mj_rollout.rollout(model, data, pose.state, ramp[None])[0][0, -1])
+        starts.append(sim.rollout(pose.state, ramp[None])[0, -1])
     return np.array(starts)
 
 
@@ -424,12 +367,12 @@ def plan_get_up(
     posture (all joints 0) as the player would (`GET_UP_RAMP_S`), then `predictive_sampling` one knot
     per guide knot; the first pose's lying knot and committed knots."""
     from runtime.sim.getup_rollout import servo_model
+    from runtime.sim.knot_sim import KnotSim
 
     model = servo_model(robot)
     x0 = np.zeros(len(SYMMETRIC))
     starts = ramped_starts(robot, model, search.start, search.pose_seeds)
-    scorer = Scorer(robot, model, search.weights)
-    lying = knot_at(scorer, starts[0], x0)
+    lying = knot_at(KnotSim(robot, model), starts[0], x0)
     knots = predictive_sampling(
         robot,
         model,
@@ -465,11 +408,9 @@ def balanced_posture(robot: Robot, model: ServoModel, knee_rad: float, lean_rad:
     within the joint ranges); other joints 0."""
     from scipy.optimize import least_squares
 
-    layout = Layout.of(robot)
-    data = mujoco.MjData(model)
-    joint_q = np.array([int(model.joint(n).qposadr[0]) for n in robot.joint_names])
-    feet = [model.body("left_foot").id, model.body("right_foot").id]
-    mass = model.body_mass / model.body_mass.sum()
+    from runtime.sim.knot_sim import KnotSim
+
+    layout, sim = Layout.of(robot), KnotSim(robot, model)
     hip, knee, ankle = (SYMMETRIC.index(n) for n in ("hip_pitch", "knee", "ankle_pitch"))
 
     def posture(v: np.ndarray) -> np.ndarray:
@@ -478,13 +419,8 @@ def balanced_posture(robot: Robot, model: ServoModel, knee_rad: float, lean_rad:
         return x
 
     def residual(v: np.ndarray) -> list[float]:
-        mujoco.mj_resetData(model, data)
-        data.qpos[joint_q] = layout.joints_rad(posture(v))
-        mujoco.mj_kinematics(model, data)
-        foot = data.xmat[feet[0]].reshape(3, 3)
-        com = foot.T @ (mass @ data.xipos - 0.5 * (data.xpos[feet[0]] + data.xpos[feet[1]]))
-        torso = foot.T  # the torso's orientation with the soles flat
-        return [com[0] / 0.01, (math.atan2(torso[0, 2], torso[2, 2]) - lean_rad) / 0.2]
+        com, pitch = sim.com_on_flat_soles(layout.joints_rad(posture(v)))
+        return [com[0] / 0.01, (pitch - lean_rad) / 0.2]
 
     bounds = ([layout.low_rad[hip], layout.low_rad[ankle]], [layout.high_rad[hip], layout.high_rad[ankle]])
     found = least_squares(residual, [-1.0, -0.6], bounds=bounds)
@@ -511,23 +447,23 @@ STOOD_HEIGHT_SHARE = 0.9
 
 
 def whole_motion_cost(
-    scorer: Scorer, data: mujoco.MjData, starts: np.ndarray, x_start: np.ndarray, xs_rad: np.ndarray
+    sim: KnotSim, starts: np.ndarray, x_start: np.ndarray, xs_rad: np.ndarray
 ) -> tuple[float, int]:
     """The knots `xs_rad` played open loop to their end from every state of `starts`: the cost (per
     pose 5 when it does not stand, plus its final tilt [rad] and torso height error [m], plus their mean
     over the knots: how long it stayed up) and how many stood."""
-    layout = Layout.of(scorer.robot)
-    ctrl = _plan_controls(scorer.robot, layout, x_start, xs_rad)
-    rolled, _ = mj_rollout.rollout(scorer.model, data, starts, np.repeat(ctrl[None], len(starts), axis=0))
+    robot = sim.robot
+    ctrl = _plan_controls(robot, Layout.of(robot), x_start, xs_rad)
+    rolled = sim.rollout(starts, np.repeat(ctrl[None], len(starts), axis=0))
     total, stood = 0.0, 0
-    knot_steps = round(KNOT_S / scorer.robot.control_period_s)
+    knot_steps = round(KNOT_S / robot.control_period_s)
     for states in rolled:
         for k in range(knot_steps - 1, len(states), knot_steps):
-            height, tilt, _, _ = scorer.figures(states[k])
-            total += (tilt + abs(scorer.standing_height_m - height)) / len(xs_rad)
-        up = tilt < STOOD_TILT_RAD and height > STOOD_HEIGHT_SHARE * scorer.standing_height_m
+            f = sim.figures(states[k])
+            total += (f.tilt_rad + abs(sim.standing_height_m - f.height_m)) / len(xs_rad)
+        up = f.tilt_rad < STOOD_TILT_RAD and f.height_m > STOOD_HEIGHT_SHARE * sim.standing_height_m
         stood += up
-        total += (0.0 if up else 5.0) + tilt + abs(scorer.standing_height_m - height)
+        total += (0.0 if up else 5.0) + f.tilt_rad + abs(sim.standing_height_m - f.height_m)
     return total, stood
 
 
@@ -546,11 +482,13 @@ def refine(
 ) -> np.ndarray:
     """Cross-entropy search of the `knots` of `xs_rad` (the others fixed) by `whole_motion_cost` from
     `starts`: the best knots found (all of them, within the ranges and speed limits)."""
+    from runtime.sim.knot_sim import KnotSim
+
     layout = Layout.of(robot)
     speeds = parameter_speeds_rad_s(robot, layout)
-    scorer, data = Scorer(robot, model, Weights()), mujoco.MjData(model)
+    sim = KnotSim(robot, model)
     best_xs = _feasible(layout, speeds, x_start, xs_rad)
-    best, stood = whole_motion_cost(scorer, data, starts, x_start, best_xs)
+    best, stood = whole_motion_cost(sim, starts, x_start, best_xs)
     report(0, best, stood)
     mean, spread = best_xs[knots].copy(), np.full_like(best_xs[knots], sigma_rad)
     for r in range(1, rounds + 1):
@@ -559,7 +497,7 @@ def refine(
             xs = best_xs.copy()
             xs[knots] = mean + spread * rng.standard_normal(mean.shape)
             xs = _feasible(layout, speeds, x_start, xs)
-            cost, up = whole_motion_cost(scorer, data, starts, x_start, xs)
+            cost, up = whole_motion_cost(sim, starts, x_start, xs)
             found.append((cost, xs))
             if cost < best:
                 best, stood, best_xs = cost, up, xs

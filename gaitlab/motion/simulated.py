@@ -4,8 +4,8 @@ a throw is carried by contacts that come and go, which the quasi-static contact 
 The motion's table (PD alone) is played in MuJoCo on the servo model (`runtime.sim.getup_rollout`: the
 runtime's PD law limited to the motor torques) from the lying poses `POSE_SEEDS` of its start, as the
 on-board sequence would start it (its ramp from the lying joints). The torque check is MuJoCo's inverse
-dynamics of the simulated motion with the contacts it makes: `mj_inverse` with discrete-time semantics
-(`mjENBL_INVDISCRETE`) on each state and the acceleration to the next, so the joint forces are those
+dynamics of the simulated motion with the contacts it makes (`runtime.sim.knot_sim.KnotSim.inverse_dynamics_Nm`:
+`mj_inverse` on each state and the acceleration to the next), so the joint forces are those
 that moved the simulation from one step to the next, constraint (contact, friction, joint-limit) and
 passive forces separated out; the floating base's six rows are what the contacts left unexplained. The
 get-up check asks that the motion stands from every pose without tripping the fall watch.
@@ -16,16 +16,12 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
-import mujoco
 import numpy as np
-from mujoco import rollout as mj_rollout
 
 from gaitlab.checks.result import CheckResult, Status, Where, worst_ratio
-from runtime.sim.getup_rollout import STATE_SPEC
 
 if TYPE_CHECKING:
     from runtime.robot.model import Robot
-    from runtime.sim.getup_rollout import ServoModel
     from runtime.table import JointTable
 
 POSE_SEEDS = (0, 1, 2, 3)
@@ -40,61 +36,27 @@ INVERSE_TOLERANCE_NM = 0.05
 0.025 N·m measured on a get-up table); the torque check allows a motor this over its limit."""
 
 
-def inverse_dynamics_Nm(
-    model: ServoModel, dof_index: np.ndarray, states: np.ndarray, ctrl: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """For each state but the last of `states` (n, nstate; `STATE_SPEC`, one physics step apart, the
-    servo model's `ctrl` (n − 1, nu) between): the generalised force [N·m] at `dof_index` (n − 1, len;
-    the actuators' joints, in actuator order) and at the floating base (n − 1, 6) that `mj_inverse`
-    finds for the acceleration to the next state. MuJoCo's implicit step moves the velocity by
-    h (M − h D)⁻¹ f, D the velocity derivative of the joint damping and of each actuator force not at
-    its `forcerange`; the finite-difference acceleration a is turned back into the continuous one,
-    a + h M⁻¹ D a... precisely M⁻¹ (M − h D) a, before the (continuous-time) `mj_inverse`, which makes
-    the result exact for MuJoCo's own step."""
-    data, after = mujoco.MjData(model), mujoco.MjData(model)
-    joints, base = np.empty((len(states) - 1, len(dof_index))), np.empty((len(states) - 1, 6))
-    qpos_index = model.jnt_qposadr[model.actuator_trnid[:, 0]]
-    low, high = model.actuator_forcerange[:, 0], model.actuator_forcerange[:, 1]
-    bias = model.actuator_biasprm
-    h = model.opt.timestep
-    continuous = np.empty((1, model.nv))
-    for k in range(len(states) - 1):
-        mujoco.mj_setState(model, data, states[k], STATE_SPEC)
-        mujoco.mj_setState(model, after, states[k + 1], STATE_SPEC)
-        a = (after.qvel - data.qvel) / h
-        force = ctrl[k] + bias[:, 0] + bias[:, 1] * data.qpos[qpos_index] + bias[:, 2] * data.qvel[dof_index]
-        damping = -model.dof_damping.copy()
-        damping[dof_index] += np.where((force <= low) | (force >= high), 0.0, bias[:, 2])
-        mujoco.mj_fwdPosition(model, data)
-        mujoco.mj_solveM(model, data, continuous, (damping * a)[None])
-        data.qacc[:] = a - h * continuous[0]
-        mujoco.mj_inverse(model, data)
-        joints[k], base[k] = data.qfrc_inverse[dof_index], data.qfrc_inverse[:6]
-    return joints, base
-
-
 def simulated_checks(robot: Robot, table: JointTable, starts_from: str) -> list[CheckResult]:
     """`joint_torque` (mj_inverse of the simulated motion / motor limit), `base_residual` and
     `simulated_get_up` of a simulated motion's `table` played from `POSE_SEEDS`."""
     from runtime.sim.getup_rollout import controls, lying_pose, rollouts, servo_model
     from runtime.sim.getup_run import LyingStart
+    from runtime.sim.knot_sim import KnotSim
 
     start = LyingStart.LEFT_SIDE if starts_from == "side" else LyingStart[starts_from.upper()]
     model = servo_model(robot)
-    dofs = np.array([int(model.joint(n).dofadr[0]) for n in robot.joint_names])
-    weight_N = float(np.sum(model.body_mass) * np.linalg.norm(model.opt.gravity))
-    data = mujoco.MjData(model)
+    sim = KnotSim(robot, model)
     worst: tuple[float, np.ndarray, int, int] | None = None
     residual, fallen = 0.0, []
     for seed in POSE_SEEDS:
         pose = lying_pose(robot, start, seed)
         reference, ctrl = controls(robot, table, pose.q_rad)
-        rolled, _ = mj_rollout.rollout(model, data, pose.state, ctrl[None])
-        tau, base = inverse_dynamics_Nm(model, dofs, np.vstack([pose.state[None], rolled[0]]), ctrl)
+        rolled = sim.rollout(pose.state, ctrl[None])[0]
+        tau, base = sim.inverse_dynamics_Nm(np.vstack([pose.state[None], rolled]), ctrl)
         ratio = _torque_ratio(tau, robot.limits.torque_Nm)
         if worst is None or ratio.max() > worst[0]:
             worst = (float(ratio.max()), tau, seed, reference.ramp_rows)
-        residual = max(residual, float(np.max(np.linalg.norm(base[:, :3], axis=1))) / weight_N)
+        residual = max(residual, float(np.max(np.linalg.norm(base[:, :3], axis=1))) / sim.weight_N)
         outcome = rollouts(robot, model, table, [pose])[0]
         if not outcome.stood:
             why = f"fell at {outcome.fell_at_s:.2f} s" if outcome.fell_at_s is not None else "not upright"

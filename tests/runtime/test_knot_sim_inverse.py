@@ -1,4 +1,4 @@
-"""The torque check of a simulated keyframe motion (gaitlab/motion/simulated.py): MuJoCo's inverse
+"""The torque check of a simulated keyframe motion (gaitlab/motion/simulated.py, runtime/sim/knot_sim.py): MuJoCo's inverse
 dynamics of a simulated trajectory gives back the actuator forces that produced it (the forward
 simulation is the oracle), the floating base needing nothing the contacts do not explain, also while
 motors saturate."""
@@ -9,10 +9,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from gaitlab.motion.simulated import INVERSE_TOLERANCE_NM, MAX_BASE_RESIDUAL_SHARE, inverse_dynamics_Nm
+from gaitlab.motion.simulated import INVERSE_TOLERANCE_NM, MAX_BASE_RESIDUAL_SHARE
 from runtime.robot.model import load_robot
 from runtime.sim.getup_rollout import STATE_SPEC, lying_pose, servo_model
 from runtime.sim.getup_run import LyingStart
+from runtime.sim.knot_sim import KnotSim
 
 
 @pytest.fixture(scope="module")
@@ -43,8 +44,9 @@ def test_inverse_dynamics_returns_the_forces_that_moved_the_simulation(robot, st
         mujoco.mj_getState(model, data, states[k + 1], STATE_SPEC)
     saturated = np.isclose(np.abs(applied), robot.limits.torque_Nm)
     assert saturated.any() and (~saturated).any() and contacts > 0  # the cases the check must get right
-    tau, base = inverse_dynamics_Nm(model, dofs, states, ctrl)
-    weight_N = float(np.sum(model.body_mass) * np.linalg.norm(model.opt.gravity))
+    sim = KnotSim(robot, model)
+    tau, base = sim.inverse_dynamics_Nm(states, ctrl)
+    weight_N = sim.weight_N
     error_Nm = np.max(np.abs(tau - applied), axis=1)
     residual = np.linalg.norm(base[:, :3], axis=1) / weight_N
     # exact but where a contact appears and the forward solver stops at its own tolerance
