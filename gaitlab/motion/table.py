@@ -145,11 +145,12 @@ def expand_motion_to_yaml(motion: Motion) -> str:
         f"description: {json.dumps(motion.description)}",
         f"starts_from: {motion.starts_from.value}",
         f"friction_coefficient: {motion.friction_coefficient!r}",
+        f"dynamics: {motion.dynamics}",
         "keyframes:",
     ]
     for index, frame in enumerate(motion.keyframes):
         joints = ", ".join(
-            f"{name}: {float(np.degrees(q))!r}"
+            f"{name}: {_reloading_degrees(float(q))!r}"
             for name, q in zip(robot.joint_names, frame.q_rad, strict=True)
         )
         lines.append(f"  - name: {json.dumps(frame.name)}")
@@ -157,9 +158,21 @@ def expand_motion_to_yaml(motion: Motion) -> str:
             lines.append(f"    duration_s: {frame.duration_s!r}")
         lines += [
             f"    joints_deg: {{{joints}}}",
-            f"    torso_rpy_deg: [{', '.join(repr(float(v)) for v in np.degrees(frame.rpy_torso_in_world_rad))}]",
+            f"    torso_rpy_deg: [{', '.join(repr(_reloading_degrees(float(v))) for v in frame.rpy_torso_in_world_rad)}]",
             f"    contacts: [{', '.join(frame.contacts)}]",
         ]
         if frame.tips:
             lines.append("    tips: true")
     return "\n".join(lines) + "\n"
+
+
+def _reloading_degrees(angle_rad: float) -> float:
+    """`angle_rad` in degrees, nudged by the last bits where needed so that loading converts it back to
+    exactly `angle_rad` (`np.radians`)."""
+    degrees = float(np.degrees(angle_rad))
+    for _ in range(8):
+        back = float(np.radians(degrees))
+        if back == angle_rad:
+            break
+        degrees = float(np.nextafter(degrees, np.inf if back < angle_rad else -np.inf))
+    return degrees

@@ -237,6 +237,7 @@ def test_expand_reloads_to_the_same_samples(tmp_path: Path) -> None:
         assert np.array_equal(first.rpy_torso_in_world_rad, second.rpy_torso_in_world_rad)
         assert [k.contacts for k in again.keyframes] == [k.contacts for k in motion.keyframes]
         assert [k.tips for k in again.keyframes] == [k.tips for k in motion.keyframes]
+        assert again.dynamics == motion.dynamics
 
 
 def test_check_says_which_families_do_not_apply(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
