@@ -32,7 +32,7 @@ explain the motion. It is exact (1e-11) but at the steps where a contact appears
 solver stops at its own tolerance (measured up to 6e-4 of the weight)."""
 INVERSE_TOLERANCE_NM = 0.05
 """How far the joint forces of `inverse_dynamics_Nm` may differ from those that moved the simulation
-[N·m] where the forward solver stops at its tolerance (`tests/gaitlab/test_simulated_motion.py`; up to
+[N·m] where the forward solver stops at its tolerance (`tests/runtime/test_knot_sim_inverse.py`; up to
 0.025 N·m measured on a get-up table); the torque check allows a motor this over its limit."""
 
 
