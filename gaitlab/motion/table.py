@@ -7,7 +7,7 @@ The columns of a walk that assume the soles carry the robot are filled as follow
 torso's origin with world axes (the motion does not plan where the torso is), the ZMP is the CoM's
 ground projection in that frame, and the static and ZMP margins are NaN (they do not apply).
 `tau_gravity_Nm` is the declared contacts' static torque (q̇ = q̈ = 0), `tau_feedforward_Nm` the motion's
-(`gaitlab.motion.contact_dynamics`) plus the viscous gearbox friction.
+(`gaitlab.motion.contact_dynamics`) plus the viscous gearbox friction; a `simulated` motion has neither (PD alone).
 """
 
 from __future__ import annotations
@@ -29,10 +29,13 @@ from runtime.robot.side import SIDES
 from runtime.table import JointTable
 
 
-def analyse_motion(motion: Motion) -> MotionAnalysis:
-    """Sample `motion` at its robot's control rate and solve its contact torques."""
+def analyse_motion(motion: Motion, pd_alone: bool | None = None) -> MotionAnalysis:
+    """Sample `motion` at its robot's control rate and solve its contact torques; with `pd_alone`
+    (default: a `simulated` motion's) the torques and forces are zero: the motion is played by PD alone."""
     robot = _robot(motion.robot_name)
     samples = sample_motion(motion, 1.0 / robot.control_period_s)
+    if motion.dynamics == "simulated" if pd_alone is None else pd_alone:
+        return MotionAnalysis(motion, robot, samples, ContactTorques.none(len(samples.time_s), robot.nq))
     return MotionAnalysis(motion, robot, samples, contact_torques(robot, motion, samples))
 
 
@@ -63,6 +66,8 @@ def build_motion_table(
     """The joint table of an analysed, checked keyframe motion; `static` (the contact torques at rest,
     `tau_gravity_Nm`) is solved unless given."""
     motion, robot, samples, contact = analysis.motion, analysis.robot, analysis.samples, analysis.contact
+    if static is None and motion.dynamics == "simulated":
+        static = contact
     if static is None:
         static = contact_torques(
             robot, motion, replace(samples, qd_rad_s=0 * samples.qd_rad_s, qdd_rad_s2=0 * samples.qdd_rad_s2)
@@ -89,7 +94,8 @@ def build_motion_table(
         "zmp_margin_m": np.full(n, np.nan),
         "transform_left_sole_to_world": soles[:, 0],
         "transform_right_sole_to_world": soles[:, 1],
-        "tau_feedforward_Nm": contact.tau_Nm + robot.damping_Nms_per_rad * samples.qd_rad_s,
+        "tau_feedforward_Nm": contact.tau_Nm
+        + (0.0 if motion.dynamics == "simulated" else robot.damping_Nms_per_rad * samples.qd_rad_s),
         "force_left_in_world_N": contact.force_feet_in_world_N[:, 0],
         "force_right_in_world_N": contact.force_feet_in_world_N[:, 1],
         "cop_left_in_world_m": contact.cop_feet_in_world_m[:, 0],
@@ -139,11 +145,12 @@ def expand_motion_to_yaml(motion: Motion) -> str:
         f"description: {json.dumps(motion.description)}",
         f"starts_from: {motion.starts_from.value}",
         f"friction_coefficient: {motion.friction_coefficient!r}",
+        f"dynamics: {motion.dynamics}",
         "keyframes:",
     ]
     for index, frame in enumerate(motion.keyframes):
         joints = ", ".join(
-            f"{name}: {float(np.degrees(q))!r}"
+            f"{name}: {_reloading_degrees(float(q))!r}"
             for name, q in zip(robot.joint_names, frame.q_rad, strict=True)
         )
         lines.append(f"  - name: {json.dumps(frame.name)}")
@@ -151,9 +158,21 @@ def expand_motion_to_yaml(motion: Motion) -> str:
             lines.append(f"    duration_s: {frame.duration_s!r}")
         lines += [
             f"    joints_deg: {{{joints}}}",
-            f"    torso_rpy_deg: [{', '.join(repr(float(v)) for v in np.degrees(frame.rpy_torso_in_world_rad))}]",
+            f"    torso_rpy_deg: [{', '.join(repr(_reloading_degrees(float(v))) for v in frame.rpy_torso_in_world_rad)}]",
             f"    contacts: [{', '.join(frame.contacts)}]",
         ]
         if frame.tips:
             lines.append("    tips: true")
     return "\n".join(lines) + "\n"
+
+
+def _reloading_degrees(angle_rad: float) -> float:
+    """`angle_rad` in degrees, nudged by the last bits where needed so that loading converts it back to
+    exactly `angle_rad` (`np.radians`)."""
+    degrees = float(np.degrees(angle_rad))
+    for _ in range(8):
+        back = float(np.radians(degrees))
+        if back == angle_rad:
+            break
+        degrees = float(np.nextafter(degrees, np.inf if back < angle_rad else -np.inf))
+    return degrees
