@@ -65,8 +65,10 @@ def _relative(stance_in_world: np.ndarray, swing_in_world: np.ndarray) -> tuple[
     return relative[:3, 3], matrix_to_rpy(relative[:3, :3])
 
 
-def _torso(pitch_deg: float, yaw_rad: float) -> np.ndarray:
-    return np.array([0.0, np.radians(pitch_deg), yaw_rad])
+def _torso(centre: CentreOfMass, stance: Side, yaw_rad: float) -> np.ndarray:
+    """Torso roll, pitch, yaw in the stance frame [rad]; the roll leans the top over the stance foot."""
+    roll_rad = -stance.sign * np.radians(centre.torso_roll_deg)
+    return np.array([roll_rad, np.radians(centre.torso_pitch_deg), yaw_rad])
 
 
 def compose_walk(variables: WalkVariables, standing_right: Posture, standing_width_m: float) -> list[Draft]:
@@ -96,7 +98,7 @@ def compose_walk(variables: WalkVariables, standing_right: Posture, standing_wid
             durations.initial,
             origin,
             com_in_stance_m=_com_over(stance, variables, standing, width),
-            torso_rpy_rad=_torso(variables.torso_pitch_deg, _relative(feet[stance], feet[swing])[1][2] / 2),
+            torso_rpy_rad=_torso(variables, stance, _relative(feet[stance], feet[swing])[1][2] / 2),
         )
     ]
     for j in range(1, variables.steps + 1):
@@ -111,7 +113,7 @@ def compose_walk(variables: WalkVariables, standing_right: Posture, standing_wid
                 stance,
                 durations.single_support / 2,
                 origin,
-                torso_rpy_rad=_torso(variables.torso_pitch_deg, apex_rpy[2] / 2),
+                torso_rpy_rad=_torso(variables, stance, apex_rpy[2] / 2),
                 swing_in_stance_m=(start_position + end_position) / 2 + [0.0, 0.0, variables.lift_height_m],
                 swing_rpy_rad=apex_rpy,
             )
@@ -123,7 +125,7 @@ def compose_walk(variables: WalkVariables, standing_right: Posture, standing_wid
                 stance,
                 durations.single_support / 2,
                 origin,
-                torso_rpy_rad=_torso(variables.torso_pitch_deg, end_rpy[2] / 2),
+                torso_rpy_rad=_torso(variables, stance, end_rpy[2] / 2),
                 swing_in_stance_m=end_position,
                 swing_rpy_rad=end_rpy,
             )
@@ -140,9 +142,7 @@ def compose_walk(variables: WalkVariables, standing_right: Posture, standing_wid
                 durations.double_support,
                 origin,
                 com_in_stance_m=_com_over(stance, variables, standing, width),
-                torso_rpy_rad=_torso(
-                    variables.torso_pitch_deg, _relative(feet[stance], feet[swing])[1][2] / 2
-                ),
+                torso_rpy_rad=_torso(variables, stance, _relative(feet[stance], feet[swing])[1][2] / 2),
             )
         )
     drafts.append(_final(stance, feet, standing, durations.final, origin))
@@ -170,7 +170,6 @@ def compose_kick(variables: KickVariables, standing_right: Posture, standing_wid
     stance = variables.foot.other
     standing = standing_right.expressed_for(stance, Side.RIGHT)
     lateral = standing.position_swing_in_stance_m[1]
-    pitch = variables.torso_pitch_deg
 
     def swing_phase(name: str, duration_s: float, x_m: float, z_m: float) -> Draft:
         return Draft(
@@ -179,7 +178,7 @@ def compose_kick(variables: KickVariables, standing_right: Posture, standing_wid
             stance,
             duration_s,
             origin,
-            torso_rpy_rad=_torso(pitch, 0.0),
+            torso_rpy_rad=_torso(variables, stance, 0.0),
             swing_in_stance_m=np.array([x_m, lateral, z_m]),
             swing_rpy_rad=np.zeros(3),
         )
@@ -193,7 +192,7 @@ def compose_kick(variables: KickVariables, standing_right: Posture, standing_wid
             durations.initial,
             origin,
             com_in_stance_m=_com_over(stance, variables, standing, standing_width_m),
-            torso_rpy_rad=_torso(pitch, 0.0),
+            torso_rpy_rad=_torso(variables, stance, 0.0),
         ),
         swing_phase("backswing", durations.backswing, -variables.backswing_m, variables.lift_height_m),
         swing_phase("kick", durations.kick, variables.reach_m, variables.kick_height_m),

@@ -115,6 +115,11 @@ class CentreOfMass(StrictModel):
     torso_pitch_deg: Annotated[Real, Field(ge=-30, le=30)] = Field(
         default=0.0, description="Torso lean [deg]."
     )
+    torso_roll_deg: Annotated[Real, Field(ge=-20, le=20)] = Field(
+        default=0.0,
+        description="Torso roll toward the foot that carries the robot [deg]: over the stance foot in "
+        "single support, over the new one in each transfer; it unloads the stance hip roll.",
+    )
 
 
 class WalkVariables(CentreOfMass):
