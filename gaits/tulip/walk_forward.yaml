@@ -7,4 +7,5 @@ walk:
   step_length_m: 0.10
   lift_height_m: 0.04
   com_height_m: 0.62
+  torso_roll_deg: 5
   durations_s: {initial: 1.5, single_support: 2.0, double_support: 1.5, final: 1.5}
