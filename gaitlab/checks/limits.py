@@ -93,8 +93,8 @@ def joint_torque_check(
 
 def motion_torque_checks(analysis: GaitAnalysis, required_margin_m: float) -> list[CheckResult]:
     """`joint_torque` of a static gait: its planned motion's inverse dynamics (the table's feed-forward)
-    within the motor limits (a dynamic gait's, within `dynamic.max_torque_fraction` of them, is in
-    `gaitlab.checks.dynamic`)."""
+    within the gait's `max_torque_fraction` of the motor limits (a dynamic gait's, within
+    `dynamic.max_torque_fraction` of them, is in `gaitlab.checks.dynamic`)."""
     contact = planned_contact(analysis)
     ratio = motor_torque_ratio(analysis.robot, contact.tau_Nm, analysis.ik.qd_rad_s)
-    return [joint_torque_check(analysis, contact, ratio, 1.0)]
+    return [joint_torque_check(analysis, contact, ratio, analysis.gait.max_torque_fraction)]

@@ -58,6 +58,8 @@ class Gait:
     """Planning settings of a dynamic gait (defaults filled in)."""
     motion: Motion | None = None
     """The planned motion of a dynamic gait; None samples eq. (2) between the phase postures."""
+    max_torque_fraction: float = 1.0
+    """A static gait's planned torques (inverse dynamics with friction) stay below this share of the limits."""
 
     @property
     def duration_s(self) -> float:

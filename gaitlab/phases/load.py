@@ -327,6 +327,7 @@ def gait_from_spec(
         source_sha256=hashlib.sha256(path.read_bytes() if text is None else text).hexdigest(),
         stability=spec.stability,
         dynamic=dynamic,
+        max_torque_fraction=1.0 if spec.max_torque_fraction is None else spec.max_torque_fraction,
     )
     if gait.duration_s > MAX_GAIT_S:
         raise InputError(
@@ -359,6 +360,15 @@ def _dynamic_settings(spec: PhaseFile, robot: Robot, document: YamlDocument) -> 
         if spec.dynamic is not None:
             raise InputError([document.problem(("dynamic",), "planning settings need `stability: dynamic`")])
         return None
+    if spec.max_torque_fraction is not None:
+        raise InputError(
+            [
+                document.problem(
+                    ("max_torque_fraction",),
+                    "a dynamic gait's torque reserve is dynamic.max_torque_fraction",
+                )
+            ]
+        )
     if spec.required_static_margin_m is not None:
         raise InputError(
             [

@@ -284,6 +284,12 @@ class PhaseFile(StrictModel):
     required_static_margin_m: Annotated[Real, Field(ge=0, le=1)] | None = Field(
         default=None, description="Static stability margin the gait must keep [m] (default: the robot's)."
     )
+    max_torque_fraction: Annotated[Real, Field(gt=0, le=1)] | None = Field(
+        default=None,
+        description="Static gaits: the planned inverse-dynamics torques (with gearbox friction) stay below "
+        "this fraction of every motor limit, in `gaitlab check` and in `gaitlab retime` (default 1); a "
+        "reserve for weak motors and the stabilizer. Dynamic gaits give `dynamic.max_torque_fraction`.",
+    )
     ik_gains: IkGains | None = None
     stability: Stability = Field(
         default=Stability.STATIC,

@@ -245,6 +245,7 @@ def _solve(problem: _Problem, loop: _Loop, k: int) -> None:
         loop.settings[k],
         problem.zmp_model,
         problem.output,
+        problem.gait.max_torque_fraction,
     )
     loop.toppra_s += solution.toppra_s
     loop.solutions[k] = solution

@@ -114,8 +114,10 @@ def retime_phase(
     settings: PhaseSettings,
     zmp_model: ZmpModelName,
     output: OutputName = "constant_acceleration",
+    torque_fraction: float = 1.0,
 ) -> PhaseSolution:
-    """The time-optimal rest-to-rest timing of one phase under every constraint (toppra, seidel)."""
+    """The time-optimal rest-to-rest timing of one phase under every constraint (toppra, seidel);
+    the torques within `torque_fraction` of the motor limits (the gait's `max_torque_fraction`)."""
     if path.hold or along is None:
         return PhaseSolution(path, settings, path.phase.duration_s, None, None, {}, 0.0)
     import toppra.algorithm
@@ -126,7 +128,7 @@ def retime_phase(
     acceleration = settings.limit_scale * kinematic.acceleration_rad_s2
     dq, ddq = path.derivatives
     coefficients = {
-        "torque": torque_coefficients(path, along, robot, settings.limit_scale, velocity),
+        "torque": torque_coefficients(path, along, robot, settings.limit_scale * torque_fraction, velocity),
         "zmp": zmp_coefficients(along, polygon, settings.zmp_margin_m, zmp_model),
     }
     names = {

@@ -51,7 +51,7 @@ def format_retime_report(result: RetimeResult) -> str:
         lines.append(
             f"  on the {len(limits.zmp_margin_m)} exported samples: speed {limits.velocity_ratio.max():.3f}, "
             f"acceleration {limits.acceleration_ratio.max():.3f}, torque {limits.torque_ratio.max():.3f} "
-            f"of their limits; ZMP margin >= {margin * 1000:.1f} mm, "
+            f"of their limits (the torque's: the gait's max_torque_fraction of it); ZMP margin >= {margin * 1000:.1f} mm, "
             f"|ZMP - CoM| <= {np.nanmax(limits.zmp_excursion_m) * 1000:.1f} mm"
         )
     if not result.passed:

@@ -37,7 +37,7 @@ class SampleLimits:
     torque_Nm: np.ndarray
     """(n, nq) inverse-dynamics torque with the stance foot fixed, armature included [N·m]."""
     torque_ratio: np.ndarray
-    """(n, nq) (|τ + d q̇| + f_c) / τ_max (see `motor_torque_ratio`)."""
+    """(n, nq) (|τ + d q̇| + f_c) / (F τ_max), F the gait's `max_torque_fraction` (`motor_torque_ratio`)."""
     zmp_margin_m: np.ndarray
     """(n,) full-dynamics ZMP margin [m] (NaN where the foot would lift)."""
     zmp_excursion_m: np.ndarray
@@ -191,7 +191,7 @@ def sample_limits(analysis: GaitAnalysis, dynamics: InverseDynamics) -> SampleLi
         velocity_ratio=np.abs(ik.qd_rad_s) / robot.limits.velocity_rad_s,
         acceleration_ratio=np.abs(legs.split(analysis.qdd_rad_s2)[0]) / JOINT_ACCELERATION_LIMIT_RAD_S2,
         torque_Nm=torque,
-        torque_ratio=motor_torque_ratio(robot, torque, ik.qd_rad_s),
+        torque_ratio=motor_torque_ratio(robot, torque, ik.qd_rad_s) / analysis.gait.max_torque_fraction,
         zmp_margin_m=zmp_margin,
         zmp_excursion_m=np.abs(
             analysis.position_zmp_in_stance_m - analysis.position_com_in_stance_m[:, :2]

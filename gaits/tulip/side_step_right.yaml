@@ -1,5 +1,6 @@
 # yaml-language-server: $schema=../../docs/schemas/phase-file.schema.json
 robot: tulip
+max_torque_fraction: 0.7   # the motors at x0.7 still deliver the plan (docs/balance.md)
 description: Side steps to the right, 6 swings of 4 cm (0.20 m); the right foot leads.
 walk:
   steps: 6

@@ -1,5 +1,6 @@
 # yaml-language-server: $schema=../../docs/schemas/phase-file.schema.json
 robot: tulip
+max_torque_fraction: 0.7   # the motors at x0.7 still deliver the plan (docs/balance.md)
 description: Point turn to the right on the spot, 7 swings of -15 deg (90 deg in all).
 walk:
   steps: 7

@@ -1,6 +1,7 @@
 # yaml-language-server: $schema=../../docs/schemas/phase-file.schema.json
 # Walk forward: 12 swings of 10 cm, 1.1 m in all. Lower CoM than standing for knee bend in the swings.
 robot: tulip
+max_torque_fraction: 0.7   # the motors at x0.7 still deliver the plan (docs/balance.md)
 description: Statically stable walk forward, 12 swings of 10 cm (1.1 m).
 walk:
   steps: 12
