@@ -249,12 +249,13 @@ def optimize_phase_file(path: Path, repair: bool = False) -> OptimizeResult:
         _constrain_sample(problem, k, int(i), float(tau))
     required = gait.required_static_margin_m
     opti.subject_to(problem.worst_margin >= required)
-    opti.subject_to(opti.bounded(0, problem.peak_torque, 1.0))
+    reserve = gait.max_torque_fraction  # the static torque bounds the planned one from below
+    opti.subject_to(opti.bounded(0, problem.peak_torque, reserve))
     opti.minimize(_objective(problem, spec, variables, repair))
     opti.set_initial(problem.p, np.array([v.start for v in variables]))
     opti.set_initial(problem.q, _initial_joints(start, gait, samples, legs).T)
     opti.set_initial(problem.worst_margin, max(required, float(before_value(before, "static_margin"))))
-    opti.set_initial(problem.peak_torque, min(1.0, float(before_value(before, "static_torque"))))
+    opti.set_initial(problem.peak_torque, min(reserve, float(before_value(before, "static_torque"))))
     values, status, iterations, solve_s = _solve(problem)
     rounded = np.round(values, WRITE_DECIMALS)
     new_spec = with_values(spec, {v.path: float(x) for v, x in zip(variables, rounded, strict=True)})

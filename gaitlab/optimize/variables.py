@@ -32,6 +32,7 @@ POSTURE_VARIABLES = (
     "lateral_com_shift_m",
     "com_forward_m",
     "torso_pitch_deg",
+    "torso_roll_deg",
     "lift_height_m",
     "kick_height_m",
     "backswing_m",

@@ -6,6 +6,7 @@ the force-weighted centres of pressure at the table's ZMP."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -132,6 +133,18 @@ def test_joint_torque_check_of_a_static_gait_is_its_feedforward_against_the_moto
     assert check.worst == pytest.approx(ratio[:, legs].max(), rel=1e-12)
     assert check.where.time_s == pytest.approx(table.arrays["time_s"][k])
     assert check.limit == 1.0 and check.status.value == "pass"
+
+
+def test_a_static_gaits_torque_reserve_is_the_joint_torque_limit(
+    step: tuple[GaitAnalysis, JointTable],
+) -> None:
+    """`max_torque_fraction` of a static gait: the same worst ratio, judged against the reserve."""
+    analysis, _ = step
+    worst = next(r for r in run_checks(analysis).results if r.name == "joint_torque").worst
+    for fraction, status in ((0.99 * worst, "fail"), (1.01 * worst, "pass")):
+        reserved = replace(analysis, gait=replace(analysis.gait, max_torque_fraction=fraction))
+        check = next(r for r in run_checks(reserved).results if r.name == "joint_torque")
+        assert check.worst == worst and check.limit == fraction and check.status.value == status
 
 
 def test_a_static_kick_whose_strike_asks_more_than_the_motors_fails_its_check(
