@@ -7,6 +7,6 @@ walk:
   step_length_m: 0.04
   direction_deg: -90
   lift_height_m: 0.04
-  com_height_m: 0.63
-  torso_roll_deg: 8        # over the stance foot: the stance hip roll planned at 62 % of its limit, not 79 %
+  com_height_m: 0.62
+  torso_roll_deg: 6        # over the stance foot: the stance hip roll planned at 64-66 % of its limit, not 76-79 %
   durations_s: {initial: 1.5, single_support: 2.0, double_support: 1.8, final: 1.5}

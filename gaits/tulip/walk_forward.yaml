@@ -7,6 +7,6 @@ walk:
   steps: 12
   step_length_m: 0.10
   lift_height_m: 0.04
-  com_height_m: 0.63
-  torso_roll_deg: 6        # over the stance foot, CoM 1 cm higher: no joint planned above 70 % of its limit
+  com_height_m: 0.62
+  torso_roll_deg: 5        # over the stance foot: the stance hip roll planned at 65 % of its limit, not 75.5 %
   durations_s: {initial: 1.5, single_support: 2.0, double_support: 1.5, final: 1.5}

@@ -221,10 +221,12 @@ def test_exported_samples_keep_speed_and_position_limits(retimed: RetimeResult, 
 
 
 def test_exported_samples_keep_torque_limits(retimed: RetimeResult, tulip: Robot) -> None:
+    """Within the gait's torque reserve (`max_torque_fraction`) of the motor limits, by pinocchio."""
     assert retimed.table is not None
     torque = _pinocchio_torques(tulip, retimed.table)
     qd = retimed.table.arrays["qd_desired_rad_s"]
-    limit = (1 + TOLERANCE) * tulip.limits.torque_Nm
+    reserve = load_gait(GAITS / f"{retimed.gait}.yaml").max_torque_fraction
+    limit = (1 + TOLERANCE) * reserve * tulip.limits.torque_Nm
     assert np.all(np.abs(torque) <= limit), (np.abs(torque) / tulip.limits.torque_Nm).max()
     with_friction = np.abs(torque + tulip.damping_Nms_per_rad * qd) + tulip.friction_Nm
     assert np.all(with_friction <= limit), (with_friction / tulip.limits.torque_Nm).max()
