@@ -434,3 +434,23 @@ def test_two_gaits_of_one_name_do_not_overwrite_each_other(
     err = capsys.readouterr().err
     assert f"{kestrel}: its table {tmp_path / 'stand_retimed.table.npz'} was already written" in err
     assert (tmp_path / "stand_retimed.table.npz").read_bytes() == alone
+
+
+def test_the_retime_keeps_the_gaits_torque_reserve(tmp_path: Path, tulip: Robot) -> None:
+    """With `max_torque_fraction` the retimed samples stay within that share of the motor limits (by
+    pinocchio, friction in), set just below what the same gait retimed without it reaches."""
+
+    def peak_ratio(name: str, text: str) -> float:
+        path = tmp_path / f"{name}.yaml"
+        path.write_text(text)
+        result = retime_gait(load_gait(path))
+        assert result.passed and result.table is not None, result.message
+        torque = _pinocchio_torques(tulip, result.table)
+        qd = result.table.arrays["qd_desired_rad_s"]
+        with_friction = np.abs(torque + tulip.damping_Nms_per_rad * qd) + tulip.friction_Nm
+        return float((with_friction / tulip.limits.torque_Nm).max())
+
+    free = peak_ratio("free", TWO_STEPS)
+    reserve = free - 0.01
+    reserved = TWO_STEPS.replace("robot: tulip\n", f"robot: tulip\nmax_torque_fraction: {reserve:.4f}\n")
+    assert peak_ratio("reserved", reserved) <= (1 + 1e-3) * reserve < free
