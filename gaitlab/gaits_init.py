@@ -11,7 +11,9 @@ Every length of a phase file (a key ending `_m`) is multiplied by s_leg, except 
 `step_length_m`: forward and backward steps by min(s_leg, s_foot) (the CoM crosses the double
 support polygon, which the feet's length bounds), side steps by min(s_leg, s_hip), diagonal ones
 by the smaller of both. `com_height_m` keeps the reference's ratio to the standing CoM height.
-Angles and durations are kept; `required_static_margin_m` is dropped (the robot's own default holds).
+Angles and durations are kept; `required_static_margin_m` is dropped (the robot's own default holds), and
+so are `max_torque_fraction` and the torso roll (`torso_roll_deg`): they fit the reference's motors to
+its plan, the robot's own limits decide its reserve.
 
 A scaled walk that `gaitlab check` refuses is tried again, in this order, until one passes: the feet
 set wider apart (`step_width_m` = standing width + 2, then 4 cm: narrow hips put the feet too close for
@@ -113,11 +115,13 @@ def scale_phase_file(data: dict[str, Any], scale: Scale, robot_reference: str, o
     out = _deep_copy(data)
     out["robot"] = robot_reference
     out.pop("required_static_margin_m", None)
+    out.pop("max_torque_fraction", None)
     _walk_lengths(out, lambda v: _scaled(v, scale.leg))
     for key in ("walk", "kick"):
         composed = out.get(key)
         if composed is None:
             continue
+        composed.pop("torso_roll_deg", None)
         if "step_length_m" in composed:
             factor = scale.step(float(data[key].get("direction_deg", 0.0)))
             composed["step_length_m"] = _scaled(data[key]["step_length_m"], factor)
