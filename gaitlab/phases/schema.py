@@ -115,6 +115,11 @@ class CentreOfMass(StrictModel):
     torso_pitch_deg: Annotated[Real, Field(ge=-30, le=30)] = Field(
         default=0.0, description="Torso lean [deg]."
     )
+    torso_roll_deg: Annotated[Real, Field(ge=-20, le=20)] = Field(
+        default=0.0,
+        description="Torso roll toward the foot that carries the robot [deg]: over the stance foot in "
+        "single support, over the new one in each transfer; it unloads the stance hip roll.",
+    )
 
 
 class WalkVariables(CentreOfMass):
@@ -283,6 +288,12 @@ class PhaseFile(StrictModel):
     mirror: StrictBool = Field(default=False, description="Mirror the whole gait left ↔ right.")
     required_static_margin_m: Annotated[Real, Field(ge=0, le=1)] | None = Field(
         default=None, description="Static stability margin the gait must keep [m] (default: the robot's)."
+    )
+    max_torque_fraction: Annotated[Real, Field(gt=0, le=1)] | None = Field(
+        default=None,
+        description="Static gaits: the planned inverse-dynamics torques (with gearbox friction) stay below "
+        "this fraction of every motor limit, in `gaitlab check` and in `gaitlab retime` (default 1); a "
+        "reserve for weak motors and the stabilizer. Dynamic gaits give `dynamic.max_torque_fraction`.",
     )
     ik_gains: IkGains | None = None
     stability: Stability = Field(
