@@ -135,10 +135,14 @@ def test_play_refuses_a_walk_table_that_jumps_before_anything_moves(
     """The issue's case: the walk with +1 rad added to a knee from row 500 on (it played before, and
     the foot slipped 53 mm). `gaitlab play` now refuses it naming row and joint: exit 2, no traceback."""
     table = read_table(exported_tables / "walk_forward.table.npz")
-    table.arrays["q_desired_rad"][500:, table.joint_names.index("right_knee")] += 1.0
+    knee = table.joint_names.index("right_knee")
+    table.arrays["q_desired_rad"][500:, knee] += 1.0
+    jump_rad = table.arrays["q_desired_rad"][500, knee] - table.arrays["q_desired_rad"][499, knee]
     jumping = tmp_path / "walk_jump.table.npz"
     jumping.write_bytes(encode_table(table))
     code = main(["play", str(jumping), "--duration", "0.1"])
     captured = capsys.readouterr()
     assert code == 2 and captured.out == "" and "Traceback" not in captured.err
-    assert "q_desired_rad: rows 499 → 500: right_knee moves +1 rad" in captured.err
+    # the +1 rad on the knee's own motion over that period (the walk bends its knees from the start)
+    assert f"q_desired_rad: rows 499 → 500: right_knee moves {jump_rad:+.4g} rad" in captured.err
+    assert abs(jump_rad - 1.0) < 0.01
