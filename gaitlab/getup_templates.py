@@ -183,6 +183,15 @@ FACE_DOWN_PIKE = Template(
 )
 
 ARMS_AND_FEET = ["left_arm", "right_arm", *FEET]
+LYING_FACE_DOWN = {"name": "lying", "torso_rpy_deg": [0, 90, 0], "contacts": ["torso", *FEET]}
+"""The first keyframe of the face-down templates from the stoop on (the search copies keyframes)."""
+KNEES_UNDER_THE_CHEST = {
+    "name": "knees under the chest",
+    "symmetric_deg": {"hip_pitch": -135, "knee": 150, "ankle_pitch": 0, "shoulder_pitch": 0},
+    "torso_rpy_deg": [0, 110, 0],
+    "contacts": ["torso", "head", "left_shank", "right_shank"],
+}
+"""The tuck the stoop and the walk-in start from."""
 
 FACE_UP_CRAB = Template(
     name="getup_face_up",
@@ -270,13 +279,8 @@ FACE_DOWN_STOOP = Template(
     starts_from="face_down",
     start="FACE_DOWN",
     keyframes=(
-        {"name": "lying", "torso_rpy_deg": [0, 90, 0], "contacts": ["torso", *FEET]},
-        {
-            "name": "knees under the chest",
-            "symmetric_deg": {"hip_pitch": -135, "knee": 150, "ankle_pitch": 0, "shoulder_pitch": 0},
-            "torso_rpy_deg": [0, 110, 0],
-            "contacts": ["torso", "head", "left_shank", "right_shank"],
-        },
+        LYING_FACE_DOWN,
+        KNEES_UNDER_THE_CHEST,
         {
             "name": "legs straight",
             "symmetric_deg": {"hip_pitch": -135, "knee": 0, "ankle_pitch": 15, "shoulder_pitch": -60},
@@ -317,13 +321,8 @@ FACE_DOWN_WALK_IN = Template(
     starts_from="face_down",
     start="FACE_DOWN",
     keyframes=(
-        {"name": "lying", "torso_rpy_deg": [0, 90, 0], "contacts": ["torso", *FEET]},
-        {
-            "name": "knees under the chest",
-            "symmetric_deg": {"hip_pitch": -135, "knee": 150, "ankle_pitch": 0, "shoulder_pitch": 0},
-            "torso_rpy_deg": [0, 110, 0],
-            "contacts": ["torso", "head", "left_shank", "right_shank"],
-        },
+        LYING_FACE_DOWN,
+        KNEES_UNDER_THE_CHEST,
         {
             "name": "pike",
             "symmetric_deg": {"hip_pitch": -135, "knee": 0, "ankle_pitch": 15, "shoulder_pitch": -90},
@@ -392,7 +391,7 @@ FACE_DOWN_ROCK = Template(
     starts_from="face_down",
     start="FACE_DOWN",
     keyframes=(
-        {"name": "lying", "torso_rpy_deg": [0, 90, 0], "contacts": ["torso", *FEET]},
+        LYING_FACE_DOWN,
         {
             "name": "knees under the chest",
             "symmetric_deg": {"hip_pitch": -135, "knee": 150, "ankle_pitch": -30, "shoulder_pitch": -90},
@@ -460,7 +459,7 @@ FACE_DOWN_KNEEL = Template(
     starts_from="face_down",
     start="FACE_DOWN",
     keyframes=(
-        {"name": "lying", "torso_rpy_deg": [0, 90, 0], "contacts": ["torso", *FEET]},
+        LYING_FACE_DOWN,
         {
             "name": "knees under the chest",
             "symmetric_deg": {"hip_pitch": -135, "knee": 150, "ankle_pitch": -25, "shoulder_pitch": 20},

@@ -46,7 +46,7 @@ def simulated_checks(robot: Robot, table: JointTable, starts_from: str) -> list[
     start = LyingStart.LEFT_SIDE if starts_from == "side" else LyingStart[starts_from.upper()]
     model = servo_model(robot)
     sim = KnotSim(robot, model)
-    worst: tuple[float, np.ndarray, int, int] | None = None
+    candidates: list[tuple[float, np.ndarray, int, int]] = []
     residual, fallen = 0.0, []
     for seed in POSE_SEEDS:
         pose = lying_pose(robot, start, seed)
@@ -54,15 +54,13 @@ def simulated_checks(robot: Robot, table: JointTable, starts_from: str) -> list[
         rolled = sim.rollout(pose.state, ctrl[None])[0]
         tau, base = sim.inverse_dynamics_Nm(np.vstack([pose.state[None], rolled]), ctrl)
         ratio = _torque_ratio(tau, robot.limits.torque_Nm)
-        if worst is None or ratio.max() > worst[0]:
-            worst = (float(ratio.max()), tau, seed, reference.ramp_rows)
+        candidates.append((float(ratio.max()), tau, seed, reference.ramp_rows))
         residual = max(residual, float(np.max(np.linalg.norm(base[:, :3], axis=1))) / sim.weight_N)
         outcome = rollouts(robot, model, table, [pose])[0]
         if not outcome.stood:
             why = f"fell at {outcome.fell_at_s:.2f} s" if outcome.fell_at_s is not None else "not upright"
             fallen.append(f"pose {seed}: {why} (tilt {math.degrees(outcome.final_tilt_rad):.0f} deg)")
-    assert worst is not None
-    _, tau, seed, ramp = worst
+    _, tau, seed, ramp = max(candidates, key=lambda candidate: candidate[0])  # the first of equal ones
     period = robot.control_period_s
 
     def where(k: int, detail: str) -> Where:
